@@ -1,0 +1,60 @@
+# c3reg: 2D-3D registration of endoscope video to a known mesh, and ground-truth rendering (C3VD's method on CPUs).
+cmake_minimum_required(VERSION 3.16)
+project(c3reg VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
+endif()
+
+option(C3REG_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(C3REG_BUILD_TESTS "Build the Catch2 test suite" ON)
+
+add_compile_options(-Wall -Wextra)
+if(C3REG_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(embree 3 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(tinyobjloader REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(OpenMP REQUIRED)
+find_package(Threads REQUIRED)
+
+# Plugins land here in the build tree; the loader searches it by default.
+set(C3REG_PLUGIN_DIR ${CMAKE_BINARY_DIR}/plugins)
+set(C3REG_INSTALL_PLUGIN_DIR ${CMAKE_INSTALL_PREFIX}/lib/c3reg/plugins)
+
+# c3reg_add_plugin(NAME <name> [ALGORITHM <sources>] ADAPTER <sources> [LIBS <libs>])
+# The algorithm sources become a static library c3reg_<name>_algo (linked by the tests, knows nothing of YAML or
+# dlopen); the adapter sources become the loadable module libc3reg_<name>.so in the plugin folder.
+function(c3reg_add_plugin)
+  cmake_parse_arguments(P "" "NAME" "ALGORITHM;ADAPTER;LIBS" ${ARGN})
+  set(module_libs c3reg_core ${P_LIBS})
+  if(P_ALGORITHM)
+    add_library(c3reg_${P_NAME}_algo STATIC ${P_ALGORITHM})
+    target_include_directories(c3reg_${P_NAME}_algo PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+    target_link_libraries(c3reg_${P_NAME}_algo PUBLIC c3reg_core ${P_LIBS})
+    set(module_libs c3reg_${P_NAME}_algo)
+  endif()
+  add_library(c3reg_${P_NAME} MODULE ${P_ADAPTER})
+  target_link_libraries(c3reg_${P_NAME} PRIVATE ${module_libs})
+  set_target_properties(c3reg_${P_NAME} PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${C3REG_PLUGIN_DIR}
+                                                    CXX_VISIBILITY_PRESET hidden)
+  install(TARGETS c3reg_${P_NAME} LIBRARY DESTINATION lib/c3reg/plugins)
+  set_property(GLOBAL APPEND PROPERTY C3REG_PLUGINS c3reg_${P_NAME})
+endfunction()
+
+add_subdirectory(framework)
+add_subdirectory(plugins)
+if(C3REG_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+add_subdirectory(benchmarks)

@@ -1,0 +1,28 @@
+# The framework core (libc3reg_core.so: interfaces, config, registry, pipeline) and the c3reg program.
+file(GLOB C3REG_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/src/synth/*.cpp)
+
+execute_process(COMMAND git rev-parse --short HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                OUTPUT_VARIABLE C3REG_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT C3REG_GIT_COMMIT)
+  set(C3REG_GIT_COMMIT "unknown")
+endif()
+configure_file(${CMAKE_CURRENT_SOURCE_DIR}/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/c3reg/version.h @ONLY)
+
+add_library(c3reg_core SHARED ${C3REG_CORE_SOURCES})
+target_include_directories(c3reg_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>
+  $<INSTALL_INTERFACE:include>)
+target_link_libraries(c3reg_core PUBLIC Eigen3::Eigen ${OpenCV_LIBS} yaml-cpp OpenMP::OpenMP_CXX Threads::Threads
+                                 PRIVATE tinyobjloader::tinyobjloader ${CMAKE_DL_LIBS})
+target_compile_definitions(c3reg_core PRIVATE
+  C3REG_BUILD_PLUGIN_DIR="${C3REG_PLUGIN_DIR}" C3REG_INSTALL_PLUGIN_DIR="${C3REG_INSTALL_PLUGIN_DIR}"
+  C3REG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+install(TARGETS c3reg_core LIBRARY DESTINATION lib)
+install(DIRECTORY include/c3reg DESTINATION include)
+
+file(GLOB C3REG_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cpp)
+add_executable(c3reg ${C3REG_APP_SOURCES})
+target_link_libraries(c3reg PRIVATE c3reg_core CLI11::CLI11)
+set_target_properties(c3reg PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+install(TARGETS c3reg RUNTIME DESTINATION bin)

@@ -1,0 +1,49 @@
+// Files and folders that appear whole or not at all: written under a temporary name in the same folder, then
+// renamed into place. An interrupted or failed run leaves the previous content untouched.
+#pragma once
+
+#include <cstdio>
+#include <string>
+
+namespace c3reg {
+
+class AtomicFile {
+ public:
+  explicit AtomicFile(std::string path);  // opens PATH.tmp-<pid>-<n> for writing (Error naming PATH if it cannot)
+  ~AtomicFile();                          // removes the temporary file unless commit() succeeded
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+  std::FILE* stream() { return stream_; }
+  void write(const std::string& text);
+  void commit();  // flush, fsync, rename over PATH (Error naming PATH on a full or read-only disk)
+
+ private:
+  std::string path_, temp_path_;
+  std::FILE* stream_ = nullptr;
+  bool committed_ = false;
+};
+
+// A fresh output folder built as DIR.tmp-<pid> and renamed to DIR at commit(). If DIR exists and `replace` is false
+// the constructor refuses (so an earlier result is never lost); with `replace` the old folder is removed only after
+// the new one is complete.
+class StagedDir {
+ public:
+  StagedDir(std::string final_dir, bool replace);
+  ~StagedDir();  // removes the staging folder unless committed
+  StagedDir(const StagedDir&) = delete;
+  StagedDir& operator=(const StagedDir&) = delete;
+  const std::string& path() const { return staging_; }  // write here
+  const std::string& final_path() const { return final_; }
+  void commit();
+
+ private:
+  std::string final_, staging_;
+  bool replace_, committed_ = false;
+};
+
+bool path_exists(const std::string& path);
+void make_dirs(const std::string& path);  // mkdir -p; Error naming the path on failure
+std::string parent_dir(const std::string& path);
+std::string join_path(const std::string& dir, const std::string& name);  // name unchanged if absolute
+
+}  // namespace c3reg

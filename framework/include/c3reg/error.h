@@ -1,0 +1,20 @@
+// c3reg's one error type. Every user-facing failure is an Error whose message already names the file
+// (and line, where there is one) and what was expected, so the CLI prints it verbatim and exits non-zero.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+namespace c3reg {
+
+class Error : public std::runtime_error {
+ public:
+  explicit Error(const std::string& message) : std::runtime_error(message) {}
+};
+
+// "FILE:LINE: message" (line is 1-based; line <= 0 leaves it out).
+std::string located(const std::string& file, int line, const std::string& message);
+[[noreturn]] void fail(const std::string& message);
+[[noreturn]] void fail_at(const std::string& file, int line, const std::string& message);
+
+}  // namespace c3reg

@@ -1,0 +1,16 @@
+// Image reading and writing with errors that name the file and say what was expected.
+#pragma once
+
+#include <opencv2/core.hpp>
+#include <string>
+
+namespace c3reg {
+
+// cv::imread with IMREAD_UNCHANGED; Error naming the file when it is missing or not an image.
+cv::Mat read_image(const std::string& path);
+// Reads an 8-bit colour frame (grey is expanded) and checks its size against the camera's.
+cv::Mat read_rgb_frame(const std::string& path, int expected_width, int expected_height);
+// Writes through a temporary file renamed into place; Error naming the file on failure.
+void write_image(const std::string& path, const cv::Mat& image);
+
+}  // namespace c3reg

@@ -1,0 +1,188 @@
+// Config loading, --set overrides and validation against declared parameters.
+#include "c3reg/config.h"
+
+#include <fstream>
+#include <sstream>
+
+#include "c3reg/atomic_file.h"
+#include "c3reg/error.h"
+#include "c3reg/plugin.h"
+
+namespace c3reg {
+
+namespace {
+
+std::vector<std::string> split_dots(const std::string& path) {
+  std::vector<std::string> parts;
+  std::stringstream ss(path);
+  std::string part;
+  while (std::getline(ss, part, '.')) parts.push_back(part);
+  return parts;
+}
+
+std::string scalar_text(const YAML::Node& node) {
+  if (node.IsScalar()) return node.Scalar();
+  YAML::Emitter out;
+  out << YAML::Flow << node;
+  return out.c_str();
+}
+
+}  // namespace
+
+Config Config::load(const std::string& path, const std::vector<std::string>& overrides) {
+  if (!path_exists(path)) fail(path + ": no such config file");
+  std::ifstream in(path);
+  if (!in) fail(path + ": cannot read config file");
+  std::stringstream text;
+  text << in.rdbuf();
+  Config config = from_string(text.str(), path);
+  config.dir_ = parent_dir(path);
+  for (const auto& o : overrides) config.apply_override(o);
+  return config;
+}
+
+Config Config::from_string(const std::string& yaml, const std::string& name) {
+  Config config;
+  config.path_ = name;
+  config.dir_ = ".";
+  try {
+    config.root_ = YAML::Load(yaml);
+  } catch (const YAML::ParserException& e) {
+    fail_at(name, e.mark.line + 1, "YAML syntax error: " + e.msg);
+  }
+  if (config.root_.IsNull()) config.root_ = YAML::Node(YAML::NodeType::Map);
+  if (!config.root_.IsMap()) fail_at(name, 1, "expected a mapping of sections (camera:, loss:, ...) at the top level");
+  return config;
+}
+
+void Config::apply_override(const std::string& assignment) {
+  std::size_t eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0)
+    fail("--set " + assignment + ": expected KEY=VALUE, e.g. --set optimizer.population=50");
+  std::string key = assignment.substr(0, eq), value = assignment.substr(eq + 1);
+  std::vector<std::string> parts = split_dots(key);
+  YAML::Node value_node;
+  try {
+    value_node = YAML::Load(value);
+  } catch (const YAML::Exception&) {
+    value_node = YAML::Node(value);
+  }
+  // yaml-cpp nodes are handles: walk with a copy of each child so assignment rebinds into the tree.
+  std::vector<YAML::Node> chain{root_};
+  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+    YAML::Node parent = chain.back();
+    YAML::Node child = parent[parts[i]];
+    if (child.IsScalar()) {
+      // `loss: edge_ncc` then `--set loss.sigma=2`: promote the name to {plugin: name}.
+      YAML::Node promoted(YAML::NodeType::Map);
+      promoted["plugin"] = child.Scalar();
+      parent[parts[i]] = promoted;
+      child = parent[parts[i]];
+    } else if (!child.IsDefined() || child.IsNull()) {
+      parent[parts[i]] = YAML::Node(YAML::NodeType::Map);
+      child = parent[parts[i]];
+    }
+    chain.push_back(child);
+  }
+  YAML::Node parent = chain.back();
+  if (!parent.IsMap() && !parent.IsNull()) fail("--set " + assignment + ": '" + key + "' is not inside a mapping");
+  parent[parts.back()] = value_node;
+  override_origin_[key] = "--set " + assignment;
+}
+
+std::string Config::where(const std::string& key_path, const YAML::Node& node) const {
+  auto it = override_origin_.find(key_path);
+  if (it != override_origin_.end()) return it->second;
+  int line = node.IsDefined() ? node.Mark().line : -1;
+  return line >= 0 ? path_ + ":" + std::to_string(line + 1) : path_;
+}
+
+Params resolve_params(const Config& config, const std::string& section_path, const YAML::Node& section,
+                      const std::vector<ParamSpec>& specs, const std::vector<std::string>& reserved) {
+  Params params;
+  if (section.IsDefined() && !section.IsNull() && !section.IsMap())
+    fail(config.where(section_path, section) + ": '" + section_path + "' must be a mapping of parameters");
+  std::vector<std::string> valid;
+  for (const auto& s : specs) valid.push_back(s.name);
+  if (section.IsMap()) {
+    for (const auto& kv : section) {
+      const std::string key = kv.first.Scalar();
+      if (std::find(reserved.begin(), reserved.end(), key) != reserved.end()) continue;
+      const std::string full = section_path + "." + key;
+      auto spec = std::find_if(specs.begin(), specs.end(), [&](const ParamSpec& s) { return s.name == key; });
+      if (spec == specs.end()) {
+        std::string near = nearest_name(key, valid);
+        std::string msg = config.where(full, kv.first) + ": unknown key '" + key + "' in '" + section_path + "'";
+        msg += near.empty() ? "" : "; did you mean '" + near + "'?";
+        std::string list;
+        for (const auto& v : valid) list += (list.empty() ? "" : ", ") + v;
+        msg += " (valid keys: " + (list.empty() ? std::string("none") : list) + ")";
+        fail(msg);
+      }
+      std::string canonical, why;
+      if (!kv.second.IsScalar() && spec->type != ParamType::DoubleList)
+        fail(config.where(full, kv.second) + ": '" + full + "' must be a single " + param_type_name(spec->type) +
+             " in " + spec->range_text());
+      if (!parse_param_value(*spec, scalar_text(kv.second), &canonical, &why))
+        fail(config.where(full, kv.second) + ": '" + full + "': " + why);
+      params.set(key, canonical);
+    }
+  }
+  for (const auto& spec : specs) {
+    if (params.has(spec.name)) continue;
+    if (spec.default_value.empty() && spec.type != ParamType::String)
+      fail(config.where(section_path, section) + ": '" + section_path + "." + spec.name + "' is required (" +
+           spec.doc + ")");
+    std::string canonical, why;
+    if (!parse_param_value(spec, spec.default_value, &canonical, &why))
+      fail("internal error: default of '" + section_path + "." + spec.name + "' is invalid: " + why);
+    params.set(spec.name, canonical);
+  }
+  return params;
+}
+
+std::string component_name(const Config& config, const std::string& section_path, const std::string& fallback) {
+  YAML::Node node = config.root()[section_path];
+  if (!node.IsDefined() || node.IsNull()) {
+    if (fallback.empty()) fail(config.path() + ": section '" + section_path + "' is required (its plugin: name)");
+    return fallback;
+  }
+  if (node.IsScalar()) return node.Scalar();
+  if (node.IsMap()) {
+    if (node["plugin"] && node["plugin"].IsScalar()) return node["plugin"].Scalar();
+    if (!fallback.empty()) return fallback;
+    fail(config.where(section_path, node) + ": section '" + section_path + "' needs 'plugin: NAME'");
+  }
+  fail(config.where(section_path, node) + ": section '" + section_path + "' must be a plugin name or a mapping");
+}
+
+Params resolve_component(const Config& config, const Registry& registry, ComponentKind kind,
+                         const std::string& section_path, const std::string& fallback, std::string* name) {
+  *name = component_name(config, section_path, fallback);
+  const YAML::Node node = config.root()[section_path];
+  const ComponentInfo* info = registry.find(kind, *name);
+  if (!info) {
+    try {
+      registry.require(kind, *name);
+    } catch (const Error& e) {
+      YAML::Node at = node.IsMap() && node["plugin"] ? node["plugin"] : node;
+      fail(config.where(section_path + ".plugin", at) + ": '" + section_path + "': " + e.what());
+    }
+  }
+  return resolve_params(config, section_path, node.IsMap() ? node : YAML::Node(), info->params, {"plugin"});
+}
+
+YAML::Node params_to_yaml(const Params& params, const std::vector<ParamSpec>& specs) {
+  YAML::Node out(YAML::NodeType::Map);
+  for (const auto& spec : specs) {
+    const std::string& text = params.get_string(spec.name);
+    if (spec.type == ParamType::DoubleList) {
+      out[spec.name] = YAML::Load(text);
+    } else {
+      out[spec.name] = text;
+    }
+  }
+  return out;
+}
+
+}  // namespace c3reg

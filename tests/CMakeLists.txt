@@ -1,0 +1,20 @@
+# One Catch2 binary over tests/test_*.cpp; each TEST_CASE becomes a ctest test.
+find_package(Catch2 REQUIRED)
+include(Catch)
+file(GLOB C3REG_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+add_executable(c3reg_tests main.cpp ${C3REG_TEST_SOURCES})
+get_property(plugin_targets GLOBAL PROPERTY C3REG_PLUGINS)
+set(algo_libs)
+foreach(t ${plugin_targets})
+  if(TARGET ${t}_algo)
+    list(APPEND algo_libs ${t}_algo)
+  endif()
+endforeach()
+target_link_libraries(c3reg_tests PRIVATE c3reg_core ${algo_libs} Catch2::Catch2)
+target_compile_definitions(c3reg_tests PRIVATE C3REG_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                               C3REG_BINARY_DIR="${CMAKE_BINARY_DIR}"
+                                               C3REG_PLUGIN_DIR="${C3REG_PLUGIN_DIR}")
+# Tests that load plugins or run the program need them built first.
+add_dependencies(c3reg_tests c3reg ${plugin_targets})
+add_subdirectory(broken_plugins)
+catch_discover_tests(c3reg_tests PROPERTIES TIMEOUT 300)

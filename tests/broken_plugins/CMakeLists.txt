@@ -1,0 +1,13 @@
+# Deliberately broken plugin libraries, each in its own folder, for the loader's tests.
+function(c3reg_broken_plugin name folder source)
+  add_library(${name} MODULE ${source})
+  target_link_libraries(${name} PRIVATE c3reg_core)
+  target_compile_definitions(${name} PRIVATE C3REG_TEST_PLUGIN_NAME="${name}")
+  set_target_properties(${name} PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/test_plugins/${folder})
+  add_dependencies(c3reg_tests ${name})
+endfunction()
+c3reg_broken_plugin(c3reg_wrong_abi wrong_abi wrong_abi.cpp)
+c3reg_broken_plugin(c3reg_no_entry no_entry no_entry.cpp)
+c3reg_broken_plugin(c3reg_dup_a duplicates duplicate_loss.cpp)
+c3reg_broken_plugin(c3reg_dup_b duplicates duplicate_loss.cpp)
+c3reg_broken_plugin(c3reg_good_extra good good_loss.cpp)
