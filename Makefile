@@ -1,0 +1,31 @@
+# make demo: install what is missing, build, run the main job.  make test: install, build, run the test suite.
+BUILD ?= build
+JOBS ?= $(shell nproc)
+CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
+
+.PHONY: deps build test demo sanitize bench clean
+
+deps:
+	./scripts/install-deps.sh
+
+build: deps
+	cmake -S . -B $(BUILD) $(CMAKE_FLAGS)
+	cmake --build $(BUILD) -j $(JOBS)
+
+test: build
+	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+
+demo: build
+	BUILD=$(BUILD) ./scripts/demo.sh
+
+# The suite under AddressSanitizer + UndefinedBehaviorSanitizer, in its own build folder.
+sanitize: deps
+	cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DC3REG_SANITIZE=ON
+	cmake --build build-asan -j $(JOBS)
+	cd build-asan && ASAN_OPTIONS=detect_leaks=0 ctest --output-on-failure -j $(JOBS)
+
+bench: build
+	./benchmarks/run.sh $(BUILD)
+
+clean:
+	rm -rf $(BUILD) build-asan demo-out

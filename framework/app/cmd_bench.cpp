@@ -1,0 +1,106 @@
+// `c3reg bench keyframe`: times one keyframe evaluation (render + edges + loss) on any mesh, so anyone can
+// measure their own case. Prints medians over repetitions with the machine.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+
+#include "c3reg/edge_objective.h"
+#include "c3reg/error.h"
+#include "c3reg/machine.h"
+#include "c3reg/mesh.h"
+#include "c3reg/synth/centerline.h"
+#include "c3reg/synth/trajectory.h"
+#include "commands.h"
+
+namespace c3reg_app {
+
+namespace {
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+c3reg::Params defaults(const c3reg::ComponentInfo& info) {
+  c3reg::Params p;
+  for (const auto& spec : info.params) {
+    std::string canonical, why;
+    c3reg::parse_param_value(spec, spec.default_value, &canonical, &why);
+    p.set(spec.name, canonical);
+  }
+  return p;
+}
+}  // namespace
+
+void add_bench_commands(CLI::App& app, Action* action) {
+  auto* bench = app.add_subcommand("bench", "Speed measurements");
+  bench->require_subcommand(1);
+  auto* kf = bench->add_subcommand("keyframe", "Time one keyframe evaluation: render + edges + loss");
+  struct Args {
+    std::string mesh, centerline, loss = "edge_product";
+    double scale = 1;
+    int repetitions = 20;
+    std::vector<std::string> plugin_paths;
+  };
+  auto a = std::make_shared<Args>();
+  kf->add_option("--mesh", a->mesh, "Mesh (OBJ, mm)")->required();
+  kf->add_option("--centerline", a->centerline, "Lumen centreline (default: estimated from the mesh)");
+  kf->add_option("--scale", a->scale, "Image scale (1 = 1350x1080)")->capture_default_str()->check(CLI::Range(0.01, 1.0));
+  kf->add_option("--loss", a->loss, "Loss component")->capture_default_str();
+  kf->add_option("--repetitions", a->repetitions, "Timed repetitions")->capture_default_str()->check(CLI::Range(1, 100000));
+  kf->add_option("--plugin-path", a->plugin_paths, "Extra plugin folder (repeatable)");
+  kf->callback([action, a]() {
+    *action = [a]() {
+      using Clock = std::chrono::steady_clock;
+      c3reg::Registry& registry = loaded_registry(a->plugin_paths);
+      std::shared_ptr<const c3reg::CameraModel> full(
+          registry.create<c3reg::CameraModel>("omni", defaults(registry.require(c3reg::ComponentKind::Camera, "omni"))));
+      auto camera = a->scale == 1 ? full : std::make_shared<c3reg::ScaledCamera>(full, a->scale);
+      auto renderer = registry.create<c3reg::Renderer>("embree", defaults(registry.require(c3reg::ComponentKind::Renderer, "embree")));
+      auto loss = registry.create<c3reg::Loss>(a->loss, defaults(registry.require(c3reg::ComponentKind::Loss, a->loss)));
+      c3reg::Mesh mesh = c3reg::load_obj(a->mesh);
+      auto t_build = Clock::now();
+      renderer->set_mesh(mesh);
+      double build_ms = std::chrono::duration<double, std::milli>(Clock::now() - t_build).count();
+      auto centerline = a->centerline.empty() ? c3reg::synth::estimate_centerline(mesh, 1.0)
+                                              : c3reg::synth::resample_polyline(c3reg::synth::read_centerline(a->centerline), 1.0);
+      auto radius = c3reg::synth::estimate_lumen_radius(mesh, centerline);
+      c3reg::synth::TrajectorySettings ts;
+      ts.start_offset_mm = 0.4 * c3reg::synth::polyline_length(centerline);
+      auto pose = c3reg::synth::make_trajectory(centerline, radius, c3reg::synth::TrajectoryType::Simple, {0.0}, ts)[0];
+      // A target from the true pose, a candidate slightly off: the timing is of the real work, not a shortcut.
+      c3reg::RayTable rays = c3reg::make_ray_table(*camera, cv::Mat());
+      c3reg::RenderResult target_render;
+      renderer->render(rays, pose, c3reg::kRenderDepth, &target_render);
+      c3reg::EdgeSettings edges;
+      edges.sigma_px = 6.0 * a->scale;
+      c3reg::TransformParams half;
+      half << 0.1, 0.1, 0.1, 7.5, 7.5, 7.5;
+      c3reg::EdgeObjective objective(*renderer, *loss, *camera, cv::Mat(), edges, {pose}, {target_render.depth_mm},
+                                     Eigen::Isometry3d::Identity(), half, 0);
+      Eigen::VectorXd x = Eigen::VectorXd::Constant(6, 0.05);
+      std::vector<double> eval_ms, render_ms;
+      c3reg::RenderResult r;
+      objective.evaluate({x});  // warm-up: buffers allocated once, as in a registration
+      renderer->render(rays, pose, c3reg::kRenderDepth, &r);
+      for (int i = 0; i < a->repetitions; ++i) {
+        auto t0 = Clock::now();
+        objective.evaluate({x});
+        auto t1 = Clock::now();
+        renderer->render(rays, pose, c3reg::kRenderDepth, &r);
+        auto t2 = Clock::now();
+        eval_ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+        render_ms.push_back(std::chrono::duration<double, std::milli>(t2 - t1).count());
+      }
+      std::size_t active = std::count(rays.active.begin(), rays.active.end(), 1);
+      double e = median(eval_ms), rm = median(render_ms);
+      std::printf("machine: %s\nmesh: %s (%zu triangles), BVH build %.1f ms\nimage: %dx%d (scale %g), %zu rays\n",
+                  c3reg::machine_summary().c_str(), a->mesh.c_str(), mesh.triangle_count(), build_ms,
+                  camera->width_px(), camera->height_px(), a->scale, active);
+      std::printf("keyframe_eval_ms: %.3f\nrender_ms: %.3f\nrays_per_second: %.3g\nrepetitions: %d (medians)\n", e, rm,
+                  active / (rm / 1000.0), a->repetitions);
+      return 0;
+    };
+  });
+}
+
+}  // namespace c3reg_app

@@ -1,0 +1,51 @@
+// `c3reg plugins`: every loaded component by kind, with its parameters, and the framework's own config sections.
+#include <iostream>
+
+#include "c3reg/run_config.h"
+#include "commands.h"
+
+namespace c3reg_app {
+
+namespace {
+void print_params(const std::vector<c3reg::ParamSpec>& params) {
+  for (const auto& p : params) {
+    std::cout << "      " << p.name << " (" << c3reg::param_type_name(p.type) << (p.unit.empty() ? "" : ", " + p.unit)
+              << ") = " << (p.default_value.empty() ? "<required>" : p.default_value) << "  " << p.range_text()
+              << "\n        " << p.doc << "\n";
+  }
+}
+}  // namespace
+
+void add_plugins_command(CLI::App& app, Action* action) {
+  auto* cmd = app.add_subcommand("plugins", "List the loaded plugins' components and every config key with its default");
+  auto paths = std::make_shared<std::vector<std::string>>();
+  cmd->add_option("--plugin-path", *paths, "Extra plugin folder (repeatable)");
+  cmd->callback([action, paths]() {
+    *action = [paths]() {
+      c3reg::Registry& registry = loaded_registry(*paths);
+      std::cout << "Plugin folders: ";
+      for (const auto& d : c3reg::default_plugin_dirs()) std::cout << d << " ";
+      std::cout << "(+ plugin_paths of the config, + $C3REG_PLUGIN_PATH)\nLibraries loaded:\n";
+      for (const auto& lib : registry.loaded_libraries()) std::cout << "  " << lib << "\n";
+      std::cout << "\nFramework sections:\n";
+      for (const auto& s : c3reg::framework_sections()) {
+        std::cout << "  " << s.name << ": " << s.doc << "\n";
+        print_params(s.params);
+      }
+      std::cout << "  seed (int) = 1: seed of every random process (given to each component with a 'seed' key)\n"
+                << "  threads (int) = 0: threads, 0 = all cores\n  plugin_paths: extra plugin folders\n";
+      for (auto kind : {c3reg::ComponentKind::Camera, c3reg::ComponentKind::Renderer,
+                        c3reg::ComponentKind::DepthEstimator, c3reg::ComponentKind::Loss,
+                        c3reg::ComponentKind::Optimizer}) {
+        std::cout << "\n" << c3reg::kind_name(kind) << ":\n";
+        for (const auto* info : registry.list(kind)) {
+          std::cout << "  " << info->name << "  (" << info->library << ")\n    " << info->doc << "\n";
+          print_params(info->params);
+        }
+      }
+      return 0;
+    };
+  });
+}
+
+}  // namespace c3reg_app

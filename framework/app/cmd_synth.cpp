@@ -1,0 +1,72 @@
+// `c3reg synth phantom` and `c3reg synth sequence`: the test data c3reg makes for itself.
+#include <chrono>
+#include <iostream>
+
+#include "c3reg/error.h"
+#include "c3reg/mesh.h"
+#include "c3reg/synth/phantom.h"
+#include "c3reg/synth/sequence.h"
+#include "commands.h"
+
+namespace c3reg_app {
+
+void add_synth_commands(CLI::App& app, Action* action) {
+  auto* synth = app.add_subcommand("synth", "Make synthetic test data: colon phantoms and sequences with ground truth");
+  synth->require_subcommand(1);
+
+  auto* phantom = synth->add_subcommand("phantom", "A procedural colon segment (OBJ, mm): folds, teniae, polyp, relief");
+  struct PhantomArgs {
+    std::string out;
+    long seed = 1;
+    double length_mm = 150;
+  };
+  auto pa = std::make_shared<PhantomArgs>();
+  phantom->add_option("--out", pa->out, "Output OBJ file")->required();
+  phantom->add_option("--seed", pa->seed, "Seed")->capture_default_str();
+  phantom->add_option("--length", pa->length_mm, "Length along the centreline (mm)")->capture_default_str()->check(CLI::Range(40.0, 2000.0));
+  phantom->callback([action, pa]() {
+    *action = [pa]() {
+      auto t0 = std::chrono::steady_clock::now();
+      c3reg::synth::PhantomSettings s;
+      s.seed = static_cast<uint64_t>(pa->seed);
+      s.length_mm = pa->length_mm;
+      c3reg::Mesh mesh = c3reg::synth::make_colon_phantom(s);
+      c3reg::save_obj(mesh, pa->out);
+      std::cout << "wrote " << pa->out << ": " << mesh.triangle_count() << " triangles, " << pa->length_mm
+                << " mm, seed " << pa->seed << " ("
+                << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() << " s)\n";
+      return 0;
+    };
+  });
+
+  auto* sequence = synth->add_subcommand("sequence", "A synthetic recording with a hidden ground-truth model transform");
+  auto sa = std::make_shared<c3reg::synth::SequenceSynthSettings>();
+  auto trajectory = std::make_shared<std::string>("moderate");
+  auto plugin_paths = std::make_shared<std::vector<std::string>>();
+  auto seed = std::make_shared<long>(1);
+  sequence->add_option("--mesh", sa->mesh_path, "Tubular mesh (OBJ, mm)")->required();
+  sequence->add_option("--centerline", sa->centerline_path, "Lumen centreline, one 'x y z' per line (default: estimated)");
+  sequence->add_option("--trajectory", *trajectory, "simple | moderate | complex")->capture_default_str()
+      ->check(CLI::IsMember({"simple", "moderate", "complex"}));
+  sequence->add_option("--frames", sa->frames, "Number of video frames")->capture_default_str()->check(CLI::Range(1, 100000));
+  sequence->add_option("--out", sa->out_dir, "Output folder")->required();
+  sequence->add_option("--seed", *seed, "Seed")->capture_default_str();
+  sequence->add_option("--texture", sa->texture, "Appearance (mucosa_a, mucosa_b, mucosa_c, heldout)")->capture_default_str();
+  sequence->add_option("--fps", sa->frame_rate_hz, "Video frame rate (Hz)")->capture_default_str()->check(CLI::Range(1.0, 1000.0));
+  sequence->add_option("--time-offset", sa->time_offset_s, "Shift of the pose log against the video (s)")->capture_default_str();
+  sequence->add_option("--scale", sa->image_scale, "Image scale (1 = 1350x1080)")->capture_default_str()->check(CLI::Range(0.05, 1.0));
+  sequence->add_option("--speed", sa->speed_mm_s, "Camera speed along the lumen (mm/s)")->capture_default_str()->check(CLI::Range(0.1, 100.0));
+  sequence->add_option("--start", sa->start_mm, "Arc length where the camera starts (mm; default from the seed)");
+  sequence->add_flag("--overwrite", sa->overwrite, "Replace an existing output folder");
+  sequence->add_option("--plugin-path", *plugin_paths, "Extra plugin folder (repeatable)");
+  sequence->callback([action, sa, trajectory, plugin_paths, seed]() {
+    *action = [sa, trajectory, plugin_paths, seed]() {
+      sa->trajectory = c3reg::synth::trajectory_from_name(*trajectory);
+      sa->seed = static_cast<uint64_t>(*seed);
+      c3reg::synth::synthesize_sequence(*sa, loaded_registry(*plugin_paths), std::cout);
+      return 0;
+    };
+  });
+}
+
+}  // namespace c3reg_app

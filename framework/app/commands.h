@@ -1,0 +1,25 @@
+// The c3reg program's subcommands: each adds itself to the CLI11 app and runs when chosen.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "c3reg/plugin.h"
+
+namespace c3reg_app {
+
+// A subcommand's action; it throws c3reg::Error on bad input and returns the exit code otherwise.
+using Action = std::function<int()>;
+
+void add_plugins_command(CLI::App& app, Action* action);
+void add_register_command(CLI::App& app, Action* action);
+void add_evaluate_command(CLI::App& app, Action* action);
+void add_synth_commands(CLI::App& app, Action* action);
+void add_bench_commands(CLI::App& app, Action* action);
+
+// Loads the plugins of the default folders, `extra` and $C3REG_PLUGIN_PATH into a process-wide registry.
+c3reg::Registry& loaded_registry(const std::vector<std::string>& extra);
+
+}  // namespace c3reg_app

@@ -1,0 +1,69 @@
+// The registration objective of the paper (eq. 7): for a candidate model transform, render depth at every keyframe
+// pose, take its blurred Canny edges, and average the loss against the keyframes' target features. The optimizer's
+// unit box [-1, 1]^6 maps linearly to ± bounds about a centre transform (the paper's scaling of θ and t).
+#pragma once
+
+#include <Eigen/Geometry>
+#include <memory>
+#include <vector>
+
+#include "c3reg/camera_model.h"
+#include "c3reg/edges.h"
+#include "c3reg/loss.h"
+#include "c3reg/ray_table.h"
+#include "c3reg/renderer.h"
+#include "c3reg/transform.h"
+
+namespace c3reg {
+
+struct ObjectiveKeyframe {
+  Eigen::Isometry3d T_world_camera;  // B_k, camera pose from the pose log and hand-eye calibration
+  KeyframeFeatures target;           // computed once, at this objective's scale
+};
+
+class EdgeObjective {
+ public:
+  // camera: at the working scale; scope_mask: CV_8U at that scale (empty = all); target_depth_mm: one per keyframe,
+  // at that scale. T_center is T_world_model at x = 0; half_range is the ± bound of each parameter.
+  EdgeObjective(const Renderer& renderer, const Loss& loss, const CameraModel& camera, const cv::Mat& scope_mask,
+                const EdgeSettings& edges, const std::vector<Eigen::Isometry3d>& T_world_camera,
+                const std::vector<cv::Mat>& target_depth_mm, const Eigen::Isometry3d& T_center,
+                const TransformParams& half_range, int threads);
+
+  // T_world_model of a point of the unit box.
+  Eigen::Isometry3d model_transform(const Eigen::VectorXd& x_unit) const;
+  // The unit-box point of a transform (inverse of model_transform; may lie outside the box).
+  Eigen::VectorXd unit_point(const Eigen::Isometry3d& T_world_model) const;
+  // Mean loss over the keyframes, for each candidate; the (candidate, keyframe) pairs run in parallel.
+  // Not reentrant: it reuses per-thread buffers across calls (the hot loop must not allocate).
+  std::vector<double> evaluate(const std::vector<Eigen::VectorXd>& xs) const;
+  double evaluate_transform(const Eigen::Isometry3d& T_world_model) const;
+  // Rendered features of keyframe k at a transform (for overlays and benchmarks).
+  void render_keyframe(const Eigen::Isometry3d& T_world_model, std::size_t k, RenderResult* render,
+                       KeyframeFeatures* features) const;
+
+  const std::vector<ObjectiveKeyframe>& keyframes() const { return keyframes_; }
+  const RayTable& rays() const { return rays_; }
+  const cv::Mat& valid() const { return valid_; }
+
+ private:
+  struct Workspace {
+    RenderResult render;
+    KeyframeFeatures features;
+  };
+  double keyframe_cost(const Eigen::Isometry3d& T_model_world, std::size_t k, Workspace* ws) const;
+
+  const Renderer& renderer_;
+  const Loss& loss_;
+  EdgeSettings edges_;
+  unsigned needs_;
+  RayTable rays_;
+  cv::Mat valid_;
+  std::vector<ObjectiveKeyframe> keyframes_;
+  Eigen::Isometry3d T_center_;
+  TransformParams half_range_;
+  int threads_;
+  mutable std::vector<Workspace> workspaces_;  // one per thread
+};
+
+}  // namespace c3reg

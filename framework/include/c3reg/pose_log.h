@@ -1,0 +1,41 @@
+// The robot pose log of the authors' code: one sample a line, `time,m00,m10,m20,m30,m01,...,m33` — time in
+// seconds, then the 16 entries of the end-effector pose A (homogeneous 4x4, mm) in COLUMN-major order, so values
+// 13-15 of the 16 are the translation. Commas or whitespace separate; blank lines and lines starting with '#'
+// are skipped. The log is sampled at keyframe times by interpolation.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <string>
+#include <vector>
+
+namespace c3reg {
+
+class PoseLog {
+ public:
+  // Reads and checks the whole file. Throws Error "FILE:LINE: ..." on a line with the wrong number of values, a
+  // non-number, a timestamp not after the previous one or a non-rigid matrix; "FILE: ..." when the file is
+  // missing, unreadable or holds no sample.
+  explicit PoseLog(const std::string& path);
+
+  // Pose at time_s: translation linear and rotation slerped between the neighbouring samples. A time outside
+  // [first_time_s(), last_time_s()] throws Error naming the file, the time and the covered range.
+  Eigen::Isometry3d at(double time_s) const;
+
+  double first_time_s() const { return times_s_.front(); }
+  double last_time_s() const { return times_s_.back(); }
+  const std::vector<double>& times_s() const { return times_s_; }
+  const std::vector<Eigen::Isometry3d>& poses() const { return poses_; }
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+  std::vector<double> times_s_;  // strictly increasing
+  std::vector<Eigen::Isometry3d> poses_;
+};
+
+// Writes the same format (%.17g, so a read gives back the same numbers) to a temporary file renamed into place.
+// Throws Error naming the file when the sizes differ, the list is empty, times do not increase or writing fails.
+void write_pose_log(const std::string& path, const std::vector<double>& times_s,
+                    const std::vector<Eigen::Isometry3d>& poses);
+
+}  // namespace c3reg

@@ -1,0 +1,77 @@
+// The resolved config of a run: the framework's own sections (sequence, keyframes, edges, registration) and the
+// five chosen components with their validated parameters. Everything is checked here, before any data is loaded.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "c3reg/config.h"
+#include "c3reg/edges.h"
+#include "c3reg/hand_eye.h"
+#include "c3reg/params.h"
+#include "c3reg/plugin.h"
+#include "c3reg/transform.h"
+
+namespace c3reg {
+
+struct SequenceSettings {
+  std::string dir;  // folder of the config file; relative paths below are resolved against it
+  std::string mesh_path, rgb_folder, rgb_pattern, mask_path, pose_log_path;
+  double frame_rate_hz = 30;
+  double pose_start_time_s = 0;  // pose-log time of frame 0 (the video/pose-log synchronization offset)
+  int num_frames = 0;
+  HandEye hand_eye;
+  TransformParams initial_transform = TransformParams::Zero();  // T_initial (world <- model), C3VD convention
+
+  std::string rgb_path(int frame) const;
+  double frame_time_s(int frame) const { return pose_start_time_s + frame / frame_rate_hz; }
+};
+
+struct KeyframeSettings {
+  int K = 5;
+  int interval = 0;  // δ in frames; 0 = num_frames / K
+  int first = -1;    // first keyframe; -1 = δ / 2, centring the K keyframes in the sequence
+  std::vector<int> indices(int num_frames) const;  // Error if the keyframes do not fit in the sequence
+};
+
+struct RegistrationSettings {
+  double rotation_bound_rad = 0.1;    // ± about T_initial, per Euler angle (the paper)
+  double translation_bound_mm = 7.5;  // ± about T_initial, per axis (the paper)
+  std::vector<double> scales;         // coarse-to-fine image scales, one optimizer run each
+  double stage_shrink = 0.25;         // bounds of each later stage = previous stage's × this, about its result
+  bool write_overlays = true;
+};
+
+struct ComponentChoice {
+  std::string name;
+  Params params;
+  const ComponentInfo* info = nullptr;
+};
+
+struct RunConfig {
+  Config config;
+  SequenceSettings sequence;
+  KeyframeSettings keyframes;
+  EdgeSettings edges;
+  RegistrationSettings registration;
+  ComponentChoice camera, renderer, depth_estimator, loss, optimizer;
+  long seed = 1;
+  int threads = 0;
+  std::vector<std::string> plugin_paths;
+};
+
+// The framework's own sections, for validation and for `c3reg plugins`.
+struct SectionSpec {
+  std::string name, doc;
+  std::vector<ParamSpec> params;
+};
+const std::vector<SectionSpec>& framework_sections();
+
+// Plugin folders named by the config (plugin_paths:), resolved against the config's folder.
+std::vector<std::string> config_plugin_paths(const Config& config);
+// Validates the whole config against the framework's sections and the registry's components.
+RunConfig resolve_run_config(Config config, const Registry& registry);
+// The resolved config (every default filled in), as written beside each result.
+YAML::Node resolved_config_yaml(const RunConfig& run);
+
+}  // namespace c3reg

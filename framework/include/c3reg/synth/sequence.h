@@ -1,0 +1,44 @@
+// `c3reg synth sequence`: a synthetic recording with a known ground-truth model transform, in the layout of the
+// authors' public code (config, pose.txt at 63 Hz, rgb/, depth/, mask.png) plus gt.yaml, which registration never
+// reads. Works on any tubular mesh, not only our phantoms.
+#pragma once
+
+#include <cstdint>
+#include <ostream>
+#include <string>
+
+#include "c3reg/plugin.h"
+#include "c3reg/synth/trajectory.h"
+
+namespace c3reg::synth {
+
+struct SequenceSynthSettings {
+  std::string mesh_path;        // OBJ in mm
+  std::string centerline_path;  // "" = estimate the lumen's centreline from the mesh
+  std::string out_dir;
+  bool overwrite = false;
+  TrajectoryType trajectory = TrajectoryType::Moderate;
+  int frames = 200;
+  uint64_t seed = 1;
+  std::string texture = "heldout";  // the appearance no other config uses (the paper holds one out)
+  double frame_rate_hz = 30, pose_rate_hz = 63;
+  double time_offset_s = 0;    // shift of the pose log against the video (what `c3reg sync` must find)
+  double image_scale = 1;      // 1 = the Olympus CF-HQ190L's 1350x1080
+  double start_mm = -1;        // arc length where the camera starts; -1 = chosen from the seed
+  double speed_mm_s = 6;       // along the lumen
+  // Perturbation of T_initial from T_gt, per Euler angle and per axis (uniform in ±[min, max], random sign).
+  double perturb_rotation_min_deg = 2, perturb_rotation_max_deg = 4;
+  double perturb_translation_min_mm = 2, perturb_translation_max_mm = 4;
+  // How the target depth imitates a network's output.
+  double depth_scale_error = 0.15;  // per-frame global scale in [1 - e, 1 + e]
+  double depth_distortion = 0.05;   // smooth low-frequency relative distortion amplitude
+  double depth_noise_mm = 0.3;      // per-pixel noise
+};
+
+// Writes the sequence into out_dir (staged: it appears whole or not at all). Uses the registry's `omni` camera
+// and `embree` renderer with their defaults.
+void synthesize_sequence(const SequenceSynthSettings& settings, const Registry& registry, std::ostream& log);
+
+TrajectoryType trajectory_from_name(const std::string& name);  // Error listing simple, moderate, complex
+
+}  // namespace c3reg::synth

@@ -1,0 +1,292 @@
+// The registration job: load and check every input, build the coarse-to-fine objectives, run the optimizer per
+// stage, and write the result folder (result.yaml, generations.csv, overlays/).
+#include "c3reg/registration.h"
+
+#include <omp.h>
+
+#include <chrono>
+#include <cstdio>
+#include <iomanip>
+#include <opencv2/imgproc.hpp>
+#include <sstream>
+
+#include "c3reg/atomic_file.h"
+#include "c3reg/camera_model.h"
+#include "c3reg/depth_estimator.h"
+#include "c3reg/edge_objective.h"
+#include "c3reg/error.h"
+#include "c3reg/image_io.h"
+#include "c3reg/machine.h"
+#include "c3reg/mesh.h"
+#include "c3reg/optimizer.h"
+#include "c3reg/pose_log.h"
+#include "c3reg/version.h"
+
+namespace c3reg {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+struct StageRecord {
+  double scale = 1;
+  OptimizerResult result;
+  double wall_time_s = 0;
+  TransformParams half_range;
+};
+
+struct GenerationRow {
+  int stage;
+  GenerationReport report;
+  TransformParams delta_params;  // best-so-far relative to the stage centre
+};
+
+cv::Mat load_mask(const SequenceSettings& s, int width, int height) {
+  if (s.mask_path.empty()) return cv::Mat();
+  cv::Mat mask = read_image(s.mask_path);
+  if (mask.cols != width || mask.rows != height)
+    fail(s.mask_path + ": mask is " + std::to_string(mask.cols) + "x" + std::to_string(mask.rows) + ", expected " +
+         std::to_string(width) + "x" + std::to_string(height) + " (the camera's size)");
+  if (mask.channels() == 3) cv::cvtColor(mask, mask, cv::COLOR_BGR2GRAY);
+  if (mask.channels() == 4) cv::cvtColor(mask, mask, cv::COLOR_BGRA2GRAY);
+  if (mask.depth() != CV_8U) mask.convertTo(mask, CV_8U, 1.0 / 257.0);
+  return mask > 127;
+}
+
+int count_frames(const SequenceSettings& s) {
+  int n = 0;
+  while (path_exists(s.rgb_path(n))) ++n;
+  if (n == 0) fail(s.rgb_path(0) + ": no such file (the first video frame; check sequence.rgb_folder and rgb_pattern)");
+  return n;
+}
+
+cv::Mat scaled_mask(const cv::Mat& mask, const CameraModel& camera) {
+  if (mask.empty()) return mask;
+  cv::Mat out;
+  cv::resize(mask, out, cv::Size(camera.width_px(), camera.height_px()), 0, 0, cv::INTER_AREA);
+  return out > 127;
+}
+
+cv::Mat scaled_depth(const cv::Mat& depth_mm, const CameraModel& camera) {
+  if (depth_mm.cols == camera.width_px() && depth_mm.rows == camera.height_px()) return depth_mm;
+  // INTER_AREA averages the full-resolution pixels each coarse pixel covers: the network's per-pixel noise is
+  // reduced as a real lower-resolution sensor would, and the sample centres match ScaledCamera's.
+  cv::Mat out;
+  cv::resize(depth_mm, out, cv::Size(camera.width_px(), camera.height_px()), 0, 0, cv::INTER_AREA);
+  return out;
+}
+
+cv::Mat overlay_image(const cv::Mat& rgb, const KeyframeFeatures& target, const KeyframeFeatures& rendered) {
+  cv::Mat gray, base;
+  cv::cvtColor(rgb, gray, cv::COLOR_BGR2GRAY);
+  cv::resize(gray, gray, target.edges.size(), 0, 0, cv::INTER_AREA);
+  cv::cvtColor(gray * 0.5, base, cv::COLOR_GRAY2BGR);
+  for (int v = 0; v < base.rows; ++v)
+    for (int u = 0; u < base.cols; ++u) {
+      bool t = target.edges.at<uint8_t>(v, u) != 0, r = rendered.edges.at<uint8_t>(v, u) != 0;
+      if (t && r) base.at<cv::Vec3b>(v, u) = cv::Vec3b(255, 255, 255);
+      else if (t) base.at<cv::Vec3b>(v, u) = cv::Vec3b(0, 255, 0);    // target edges: green
+      else if (r) base.at<cv::Vec3b>(v, u) = cv::Vec3b(255, 0, 255);  // rendered edges: magenta
+    }
+  return base;
+}
+
+YAML::Node transform_yaml(const Eigen::Isometry3d& T) {
+  YAML::Node node;
+  TransformParams p = params_from_transform(T);
+  std::vector<double> params(p.data(), p.data() + 6);
+  node["params"] = params;
+  node["params"].SetStyle(YAML::EmitterStyle::Flow);
+  node["matrix_row_major"] = matrix_row_major(T);
+  node["matrix_row_major"].SetStyle(YAML::EmitterStyle::Flow);
+  return node;
+}
+
+std::string fmt(double v, int precision = 6) {
+  std::ostringstream s;
+  s << std::setprecision(precision) << v;
+  return s.str();
+}
+
+}  // namespace
+
+Eigen::Isometry3d run_registration(const RunConfig& run, const Registry& registry, const RegisterOptions& options,
+                                   std::ostream& log) {
+  const auto t_start = Clock::now();
+  const SequenceSettings& seq = run.sequence;
+  std::string out_dir = options.out_dir.empty() ? join_path(seq.dir, "registration") : options.out_dir;
+  // Refuse an existing result before any work, so a long run never ends in "cannot write".
+  StagedDir staged(out_dir, options.overwrite);
+
+  auto camera_unique = registry.create<CameraModel>(run.camera.name, run.camera.params);
+  std::shared_ptr<const CameraModel> camera(std::move(camera_unique));
+  auto renderer = registry.create<Renderer>(run.renderer.name, run.renderer.params);
+  auto depth_estimator = registry.create<DepthEstimator>(run.depth_estimator.name, run.depth_estimator.params);
+  auto loss = registry.create<Loss>(run.loss.name, run.loss.params);
+  const int W = camera->width_px(), H = camera->height_px();
+
+  // Every input is read and checked before the first render.
+  const int num_frames = seq.num_frames > 0 ? seq.num_frames : count_frames(seq);
+  const std::vector<int> keyframes = run.keyframes.indices(num_frames);
+  PoseLog pose_log(seq.pose_log_path);
+  std::vector<Eigen::Isometry3d> T_world_camera;
+  for (int f : keyframes) T_world_camera.push_back(camera_pose_from_robot(seq.hand_eye, pose_log.at(seq.frame_time_s(f))));
+  cv::Mat mask = load_mask(seq, W, H);
+  std::vector<cv::Mat> rgb(keyframes.size()), target_depth(keyframes.size());
+  for (std::size_t k = 0; k < keyframes.size(); ++k) {
+    KeyframeInput in;
+    in.frame_index = keyframes[k];
+    in.rgb_path = seq.rgb_path(keyframes[k]);
+    in.rgb = rgb[k] = read_rgb_frame(in.rgb_path, W, H);
+    in.sequence_dir = seq.dir;
+    in.width_px = W;
+    in.height_px = H;
+    target_depth[k] = depth_estimator->estimate(in);
+    if (target_depth[k].type() != CV_32F || target_depth[k].cols != W || target_depth[k].rows != H)
+      fail("depth estimator '" + run.depth_estimator.name + "' returned a " + std::to_string(target_depth[k].cols) +
+           "x" + std::to_string(target_depth[k].rows) + " image for frame " + std::to_string(keyframes[k]) +
+           ", expected " + std::to_string(W) + "x" + std::to_string(H) + " float depth");
+  }
+  const auto t_mesh = Clock::now();
+  Mesh mesh = load_obj(seq.mesh_path);
+  renderer->set_mesh(mesh);
+  log << "c3reg register: " << keyframes.size() << " keyframes of " << num_frames << " frames, mesh "
+      << mesh.triangle_count() << " triangles (loaded and BVH built in " << fmt(seconds_since(t_mesh), 3) << " s), "
+      << W << "x" << H << " camera '" << run.camera.name << "', loss '" << run.loss.name << "', optimizer '"
+      << run.optimizer.name << "'\n";
+
+  const Eigen::Isometry3d T_initial = transform_from_params(seq.initial_transform);
+  Eigen::Isometry3d T_current = T_initial;
+  TransformParams half_range;
+  half_range << TransformParams::Constant(run.registration.rotation_bound_rad).head<3>(),
+      TransformParams::Constant(run.registration.translation_bound_mm).head<3>();
+  std::vector<StageRecord> stages;
+  std::vector<GenerationRow> rows;
+  std::unique_ptr<EdgeObjective> last_objective;
+  std::shared_ptr<const CameraModel> last_camera;
+  double loss_initial = 0, loss_final = 0;
+  const std::size_t n_stages = run.registration.scales.size();
+  for (std::size_t stage = 0; stage < n_stages; ++stage) {
+    const double scale = run.registration.scales[stage];
+    auto stage_camera = scale == 1.0 ? camera : std::make_shared<ScaledCamera>(camera, scale);
+    EdgeSettings edges = run.edges;
+    edges.sigma_px = run.edges.sigma_px * scale;
+    std::vector<cv::Mat> depth_s;
+    for (const auto& d : target_depth) depth_s.push_back(scaled_depth(d, *stage_camera));
+    auto objective = std::make_unique<EdgeObjective>(*renderer, *loss, *stage_camera, scaled_mask(mask, *stage_camera),
+                                                     edges, T_world_camera, depth_s, T_current, half_range, run.threads);
+    if (stage == 0) loss_initial = objective->evaluate_transform(T_initial);
+    auto optimizer = registry.create<Optimizer>(run.optimizer.name, run.optimizer.params);
+    const auto t_stage = Clock::now();
+    const EdgeObjective& obj = *objective;
+    BatchObjective batch = [&obj](const std::vector<Eigen::VectorXd>& xs) { return obj.evaluate(xs); };
+    auto on_generation = [&](const GenerationReport& r) {
+      GenerationRow row{static_cast<int>(stage), r, r.best_x.head<6>().cwiseProduct(half_range)};
+      rows.push_back(row);
+      if (!options.quiet)
+        log << "stage " << stage + 1 << "/" << n_stages << " scale " << scale << "  gen " << r.generation
+            << "  evals " << r.evaluations << "  best " << fmt(r.best_value, 8) << "  mean " << fmt(r.mean_value, 8)
+            << "  sigma " << fmt(r.sigma, 3) << "  " << fmt(seconds_since(t_stage), 3) << " s\n"
+            << std::flush;
+    };
+    StageRecord record;
+    record.scale = scale;
+    record.half_range = half_range;
+    record.result = optimizer->minimize(batch, Eigen::VectorXd::Zero(6), on_generation);
+    record.wall_time_s = seconds_since(t_stage);
+    // Keep the centre if the optimizer did not beat it (a local method can stop on a worse point).
+    double centre_value = objective->evaluate({Eigen::VectorXd::Zero(6)})[0];
+    if (record.result.best_x.size() == 6 && record.result.best_value <= centre_value)
+      T_current = objective->model_transform(record.result.best_x);
+    loss_final = std::min(record.result.best_value, centre_value);
+    log << "stage " << stage + 1 << " done: " << stop_reason_name(record.result.stop_reason) << " ("
+        << record.result.message << "), " << record.result.evaluations << " evaluations, "
+        << fmt(record.wall_time_s, 3) << " s, loss " << fmt(loss_final, 8) << "\n";
+    stages.push_back(record);
+    half_range *= run.registration.stage_shrink;
+    last_objective = std::move(objective);
+    last_camera = stage_camera;
+  }
+  const double wall_time_s = seconds_since(t_start);
+
+  // result.yaml: the transform, how it was found, and everything needed to reproduce it.
+  YAML::Node result;
+  result["c3reg_version"] = C3REG_VERSION;
+  result["git_commit"] = C3REG_GIT_COMMIT;
+  result["date_utc"] = utc_timestamp();
+  result["machine"] = machine_summary();
+  result["seed"] = run.seed;
+  result["config_file"] = run.config.path();
+  result["final_transform"] = transform_yaml(T_current);
+  result["initial_transform"] = transform_yaml(T_initial);
+  result["loss_initial"] = loss_initial;
+  result["loss_final"] = loss_final;
+  long evaluations = 0;
+  int generations = 0;
+  for (const auto& s : stages) {
+    YAML::Node n;
+    n["scale"] = s.scale;
+    n["rotation_bound_rad"] = s.half_range[0];
+    n["translation_bound_mm"] = s.half_range[3];
+    n["generations"] = s.result.generations;
+    n["evaluations"] = s.result.evaluations;
+    n["best_loss"] = s.result.best_value;
+    n["stop_reason"] = stop_reason_name(s.result.stop_reason);
+    n["message"] = s.result.message;
+    n["wall_time_s"] = s.wall_time_s;
+    result["stages"].push_back(n);
+    evaluations += s.result.evaluations;
+    generations += s.result.generations;
+  }
+  result["generations"] = generations;
+  result["evaluations"] = evaluations;
+  result["keyframe_renders"] = evaluations * static_cast<long>(keyframes.size());
+  result["wall_time_s"] = wall_time_s;
+  result["keyframes"] = keyframes;
+  result["keyframes"].SetStyle(YAML::EmitterStyle::Flow);
+  result["config"] = resolved_config_yaml(run);
+  YAML::Emitter emitter;
+  emitter << result;
+  AtomicFile result_file(join_path(staged.path(), "result.yaml"));
+  result_file.write(std::string("# c3reg registration result. final_transform is T_world_model (mm, rad; "
+                                "params in C3VD's modelTransform convention).\n") +
+                    emitter.c_str() + "\n");
+  result_file.commit();
+
+  std::ostringstream csv;
+  csv << "stage,generation,evaluations,best_loss,mean_loss,sigma,d_alpha_rad,d_beta_rad,d_gamma_rad,d_tx_mm,d_ty_mm,d_tz_mm\n";
+  csv << std::setprecision(10);
+  for (const auto& r : rows) {
+    csv << r.stage + 1 << "," << r.report.generation << "," << r.report.evaluations << "," << r.report.best_value
+        << "," << r.report.mean_value << "," << r.report.sigma;
+    for (int i = 0; i < 6; ++i) csv << "," << r.delta_params[i];
+    csv << "\n";
+  }
+  AtomicFile csv_file(join_path(staged.path(), "generations.csv"));
+  csv_file.write(csv.str());
+  csv_file.commit();
+
+  if (run.registration.write_overlays && last_objective) {
+    make_dirs(join_path(staged.path(), "overlays"));
+    RenderResult render;
+    KeyframeFeatures rendered;
+    for (std::size_t k = 0; k < keyframes.size(); ++k) {
+      // Edges of the target at the last stage's scale (green) against the render (magenta); white where both.
+      KeyframeFeatures target = last_objective->keyframes()[k].target;
+      compute_edge_features(target.depth_mm, last_objective->valid(), run.edges, kNeedEdges, &target);
+      for (int which = 0; which < 2; ++which) {
+        last_objective->render_keyframe(which == 0 ? T_initial : T_current, k, &render, &rendered);
+        char name[64];
+        std::snprintf(name, sizeof name, "keyframe_%04d_%s.png", keyframes[k], which == 0 ? "initial" : "final");
+        write_image(join_path(join_path(staged.path(), "overlays"), name), overlay_image(rgb[k], target, rendered));
+      }
+    }
+  }
+  staged.commit();
+  log << "wrote " << staged.final_path() << "/result.yaml (" << evaluations << " evaluations, " << fmt(wall_time_s, 4)
+      << " s)\n";
+  return T_current;
+}
+
+}  // namespace c3reg

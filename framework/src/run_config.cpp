@@ -1,0 +1,212 @@
+// Declaration and validation of the framework's config sections, and resolution of the chosen components.
+#include "c3reg/run_config.h"
+
+#include <cmath>
+#include <cstdio>
+
+#include "c3reg/atomic_file.h"
+#include "c3reg/error.h"
+
+namespace c3reg {
+
+namespace {
+const char* kIdentity16 = "[1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]";
+const std::vector<std::string> kComponentSections = {"camera", "renderer", "depth_estimator", "loss", "optimizer"};
+const std::vector<std::string> kTopLevelScalars = {"seed", "threads", "plugin_paths"};
+}  // namespace
+
+const std::vector<SectionSpec>& framework_sections() {
+  static const std::vector<SectionSpec> sections = {
+      {"sequence",
+       "the recording: mesh, frames, pose log, hand-eye calibration and initial model transform",
+       {ParamSpec::String("mesh", "model.obj", "triangle mesh of the phantom (Wavefront OBJ, mm)"),
+        ParamSpec::String("rgb_folder", "rgb", "folder of the video frames"),
+        ParamSpec::String("rgb_pattern", "%04d.png", "printf pattern of a frame's file name from its index"),
+        ParamSpec::String("mask", "mask.png", "scope mask (non-zero = image); empty = every pixel"),
+        ParamSpec::String("pose_log", "pose.txt", "robot pose log: time,16 values column-major per line (s, mm)"),
+        ParamSpec::Double("frame_rate_hz", 30, 1e-3, 1e4, "Hz", "video frame rate"),
+        ParamSpec::Double("pose_start_time_s", 0, -1e9, 1e9, "s", "pose-log time of frame 0 (synchronization)"),
+        ParamSpec::Int("num_frames", 0, 0, 100000000, "frames in the video; 0 = count the files in rgb_folder"),
+        ParamSpec::DoubleList("X", kIdentity16, 16, "mm", "hand-eye transform X, 4x4 row-major"),
+        ParamSpec::DoubleList("A_cal", kIdentity16, 16, "mm", "robot pose kept from the calibration, 4x4 row-major"),
+        ParamSpec::DoubleList("B_cal", kIdentity16, 16, "mm", "camera pose kept from the calibration, 4x4 row-major"),
+        ParamSpec::DoubleList("initial_transform", "[0, 0, 0, 0, 0, 0]", 6, "rad, mm",
+                              "T_initial: X-Y-Z Euler angles (R = Rz Ry Rx) and translation (C3VD modelTransform)")}},
+      {"keyframes",
+       "which frames are registered",
+       {ParamSpec::Int("K", 5, 1, 10000, "number of keyframes"),
+        ParamSpec::Int("interval", 0, 0, 100000000, "keyframe interval δ in frames; 0 = num_frames / K"),
+        ParamSpec::Int("first", -1, -1, 100000000, "index of the first keyframe; -1 = δ / 2")}},
+      {"edges",
+       "Canny edges of depth, blurred with a normalized Gaussian (the paper's E(D))",
+       {ParamSpec::Double("sigma_px", 6.0, 0, 100, "px", "Gaussian blur of the binary edges, at full resolution"),
+        ParamSpec::Double("canny_low", 0.04, 0, 1e6, "", "Canny low threshold (per-pixel derivative of log depth)"),
+        ParamSpec::Double("canny_high", 0.10, 0, 1e6, "", "Canny high threshold"),
+        ParamSpec::Int("aperture", 3, 3, 7, "Sobel aperture (3, 5 or 7)"),
+        ParamSpec::Bool("log_depth", true, "run Canny on log depth, so a per-frame scale error does not matter"),
+        ParamSpec::Double("max_depth_mm", 100, 1, 1e5, "mm", "depth is clamped here; no hit reads as this far"),
+        ParamSpec::Int("border_erosion_px", 4, 0, 1000, "edges this close to the scope mask border are ignored")}},
+      {"registration",
+       "the search: bounds about T_initial (scaled to the optimizer's unit box) and coarse-to-fine stages",
+       {ParamSpec::Double("rotation_bound_rad", 0.1, 1e-6, 3.2, "rad", "± bound of each Euler angle about T_initial"),
+        ParamSpec::Double("translation_bound_mm", 7.5, 1e-6, 1e4, "mm", "± bound of each translation about T_initial"),
+        ParamSpec::DoubleList("scales", "[0.125, 0.25]", -1, "", "image scale of each stage (1 = full resolution)"),
+        ParamSpec::Double("stage_shrink", 0.25, 1e-3, 1, "", "each later stage searches bounds × this about the last result"),
+        ParamSpec::Bool("write_overlays", true, "write PNG overlays of target and rendered edges per keyframe")}},
+  };
+  return sections;
+}
+
+std::string SequenceSettings::rgb_path(int frame) const {
+  char name[512];
+  std::snprintf(name, sizeof name, rgb_pattern.c_str(), frame);
+  return join_path(join_path(dir, rgb_folder), name);
+}
+
+std::vector<int> KeyframeSettings::indices(int num_frames) const {
+  int delta = interval > 0 ? interval : num_frames / K;
+  if (delta < 1) fail("keyframes.K = " + std::to_string(K) + " is more than the " + std::to_string(num_frames) + " frames");
+  int start = first >= 0 ? first : delta / 2;
+  std::vector<int> out;
+  for (int k = 0; k < K; ++k) out.push_back(start + k * delta);
+  if (out.back() >= num_frames)
+    fail("keyframes: the last keyframe (" + std::to_string(out.back()) + ") is past the last frame (" +
+         std::to_string(num_frames - 1) + "); lower K, interval or first");
+  return out;
+}
+
+std::vector<std::string> config_plugin_paths(const Config& config) {
+  std::vector<std::string> out;
+  YAML::Node node = config.root()["plugin_paths"];
+  if (!node) return out;
+  if (node.IsScalar()) node = YAML::Load("[" + node.Scalar() + "]");
+  if (!node.IsSequence()) fail(config.where("plugin_paths", node) + ": 'plugin_paths' must be a list of folders");
+  for (const auto& p : node) out.push_back(join_path(config.dir(), p.as<std::string>()));
+  return out;
+}
+
+RunConfig resolve_run_config(Config config, const Registry& registry) {
+  RunConfig run;
+  // Unknown top-level keys first: a misspelt section must never fall back to defaults.
+  std::vector<std::string> known = kComponentSections;
+  known.insert(known.end(), kTopLevelScalars.begin(), kTopLevelScalars.end());
+  for (const auto& s : framework_sections()) known.push_back(s.name);
+  for (const auto& kv : config.root()) {
+    const std::string key = kv.first.Scalar();
+    if (std::find(known.begin(), known.end(), key) == known.end()) {
+      std::string near = nearest_name(key, known);
+      fail(config.where(key, kv.first) + ": unknown section '" + key + "'" +
+           (near.empty() ? "" : "; did you mean '" + near + "'?"));
+    }
+  }
+  auto section = [&](const std::string& name) {
+    for (const auto& s : framework_sections())
+      if (s.name == name) return resolve_params(config, name, config.root()[name], s.params);
+    fail("internal error: no section " + name);
+  };
+  const ParamSpec seed_spec = ParamSpec::Int("seed", 1, 0, 2147483647, "seed of every random process");
+  const ParamSpec threads_spec = ParamSpec::Int("threads", 0, 0, 1024, "threads; 0 = all cores");
+  {
+    YAML::Node top(YAML::NodeType::Map);
+    for (const char* k : {"seed", "threads"})
+      if (config.root()[k]) top[k] = config.root()[k];
+    Params p = resolve_params(config, "", top, {seed_spec, threads_spec});
+    run.seed = p.get_int("seed");
+    run.threads = static_cast<int>(p.get_int("threads"));
+  }
+  run.plugin_paths = config_plugin_paths(config);
+
+  Params seq = section("sequence");
+  SequenceSettings& s = run.sequence;
+  s.dir = config.dir();
+  s.mesh_path = join_path(s.dir, seq.get_string("mesh"));
+  s.rgb_folder = seq.get_string("rgb_folder");
+  s.rgb_pattern = seq.get_string("rgb_pattern");
+  s.mask_path = seq.get_string("mask").empty() ? "" : join_path(s.dir, seq.get_string("mask"));
+  s.pose_log_path = join_path(s.dir, seq.get_string("pose_log"));
+  s.frame_rate_hz = seq.get_double("frame_rate_hz");
+  s.pose_start_time_s = seq.get_double("pose_start_time_s");
+  s.num_frames = static_cast<int>(seq.get_int("num_frames"));
+  auto matrix = [&](const char* key) {
+    return isometry_from_row_major(seq.get_doubles(key), config.where(std::string("sequence.") + key,
+                                                                      config.root()["sequence"][key]) +
+                                                             ": sequence." + key);
+  };
+  s.hand_eye.X = matrix("X");
+  s.hand_eye.A_cal = matrix("A_cal");
+  s.hand_eye.B_cal = matrix("B_cal");
+  std::vector<double> init = seq.get_doubles("initial_transform");
+  for (int i = 0; i < 6; ++i) s.initial_transform[i] = init[i];
+
+  Params kf = section("keyframes");
+  run.keyframes.K = static_cast<int>(kf.get_int("K"));
+  run.keyframes.interval = static_cast<int>(kf.get_int("interval"));
+  run.keyframes.first = static_cast<int>(kf.get_int("first"));
+
+  Params ed = section("edges");
+  run.edges.sigma_px = ed.get_double("sigma_px");
+  run.edges.canny_low = ed.get_double("canny_low");
+  run.edges.canny_high = ed.get_double("canny_high");
+  run.edges.aperture = static_cast<int>(ed.get_int("aperture"));
+  run.edges.log_depth = ed.get_bool("log_depth");
+  run.edges.max_depth_mm = ed.get_double("max_depth_mm");
+  run.edges.border_erosion_px = static_cast<int>(ed.get_int("border_erosion_px"));
+  try {
+    validate_edge_settings(run.edges);
+  } catch (const Error& e) {
+    fail(config.where("edges", config.root()["edges"]) + ": edges: " + e.what());
+  }
+
+  Params reg = section("registration");
+  run.registration.rotation_bound_rad = reg.get_double("rotation_bound_rad");
+  run.registration.translation_bound_mm = reg.get_double("translation_bound_mm");
+  run.registration.scales = reg.get_doubles("scales");
+  run.registration.stage_shrink = reg.get_double("stage_shrink");
+  run.registration.write_overlays = reg.get_bool("write_overlays");
+  if (run.registration.scales.empty())
+    fail(config.where("registration.scales", config.root()["registration"]["scales"]) +
+         ": registration.scales needs at least one scale");
+  for (double sc : run.registration.scales)
+    if (!(sc > 0 && sc <= 1))
+      fail(config.where("registration.scales", config.root()["registration"]["scales"]) +
+           ": registration.scales: each scale must be in (0, 1], got " + std::to_string(sc));
+
+  auto component = [&](ComponentKind kind, const std::string& section_name, const std::string& fallback,
+                       ComponentChoice* choice) {
+    // The run's seed reaches every component that declares one, unless its section sets its own.
+    YAML::Node node = config.root()[section_name];
+    choice->params = resolve_component(config, registry, kind, section_name, fallback, &choice->name);
+    choice->info = registry.find(kind, choice->name);
+    bool own_seed = node.IsMap() && node["seed"];
+    if (choice->params.has("seed") && !own_seed) choice->params.set("seed", std::to_string(run.seed));
+  };
+  component(ComponentKind::Camera, "camera", "omni", &run.camera);
+  component(ComponentKind::Renderer, "renderer", "embree", &run.renderer);
+  component(ComponentKind::DepthEstimator, "depth_estimator", "files", &run.depth_estimator);
+  component(ComponentKind::Loss, "loss", "edge_product", &run.loss);
+  component(ComponentKind::Optimizer, "optimizer", "cmaes", &run.optimizer);
+  run.config = std::move(config);
+  return run;
+}
+
+YAML::Node resolved_config_yaml(const RunConfig& run) {
+  YAML::Node out(YAML::NodeType::Map);
+  out["seed"] = run.seed;
+  out["threads"] = run.threads;
+  if (!run.plugin_paths.empty()) out["plugin_paths"] = run.plugin_paths;
+  for (const auto& s : framework_sections())
+    out[s.name] = params_to_yaml(resolve_params(run.config, s.name, run.config.root()[s.name], s.params), s.params);
+  auto component = [&](const char* name, const ComponentChoice& c) {
+    YAML::Node node = params_to_yaml(c.params, c.info->params);
+    node["plugin"] = c.name;
+    out[name] = node;
+  };
+  component("camera", run.camera);
+  component("renderer", run.renderer);
+  component("depth_estimator", run.depth_estimator);
+  component("loss", run.loss);
+  component("optimizer", run.optimizer);
+  return out;
+}
+
+}  // namespace c3reg

@@ -1,0 +1,323 @@
+// Synthetic sequences with a known ground truth: camera path in the lumen, a hidden T_gt, hand-eye calibration,
+// a 63 Hz robot pose log, textured specular RGB frames, GAN-like target depth, the scope mask.
+#include "c3reg/synth/sequence.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <cstdio>
+#include <opencv2/imgproc.hpp>
+#include <sstream>
+
+#include "c3reg/atomic_file.h"
+#include "c3reg/c3vd_codec.h"
+#include "c3reg/camera_model.h"
+#include "c3reg/error.h"
+#include "c3reg/hand_eye.h"
+#include "c3reg/image_io.h"
+#include "c3reg/machine.h"
+#include "c3reg/mesh.h"
+#include "c3reg/pose_log.h"
+#include "c3reg/ray_table.h"
+#include "c3reg/renderer.h"
+#include "c3reg/synth/centerline.h"
+#include "c3reg/synth/phantom.h"
+#include "c3reg/transform.h"
+#include "c3reg/version.h"
+#include "rng.h"
+
+namespace c3reg::synth {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// Draws uniform doubles from the project's own generator, so sequences are the same on every standard library.
+struct Draw {
+  explicit Draw(uint64_t seed) : rng(seed) {}
+  double uniform(double lo, double hi) { return lo + (hi - lo) * rng.uniform(); }
+  double signed_magnitude(double lo, double hi) { return (rng.uniform() < 0.5 ? -1 : 1) * uniform(lo, hi); }
+  Rng rng;
+};
+
+Eigen::Isometry3d random_pose(Draw& d, double max_angle_deg, double max_translation_mm) {
+  TransformParams p;
+  for (int i = 0; i < 3; ++i) p[i] = d.uniform(-max_angle_deg, max_angle_deg) * kPi / 180;
+  for (int i = 3; i < 6; ++i) p[i] = d.uniform(-max_translation_mm, max_translation_mm);
+  return transform_from_params(p);
+}
+
+// The Olympus omni camera's parameters for an image resampled by `scale`: pixel p' = (p + 0.5) s - 0.5, so
+// ρ' = s ρ and f'(ρ') = s f(ρ' / s) keep every pixel's ray (the stretch matrix is unchanged).
+YAML::Node scaled_omni_camera(const ComponentInfo& omni, double s) {
+  YAML::Node cam;
+  cam["plugin"] = "omni";
+  for (const auto& spec : omni.params) {
+    std::string v = spec.default_value;
+    double x = std::strtod(v.c_str(), nullptr);
+    if (spec.name == "width_px" || spec.name == "height_px") cam[spec.name] = std::lround(x * s);
+    else if (spec.name == "cx" || spec.name == "cy") cam[spec.name] = (x + 0.5) * s - 0.5;
+    else if (spec.name == "a0") cam[spec.name] = x * s;
+    else if (spec.name == "a2") cam[spec.name] = x / s;
+    else if (spec.name == "a3") cam[spec.name] = x / (s * s);
+    else if (spec.name == "a4") cam[spec.name] = x / (s * s * s);
+    else cam[spec.name] = v;
+  }
+  return cam;
+}
+
+Params params_of(const ComponentInfo& info, const YAML::Node& values) {
+  Params p;
+  for (const auto& spec : info.params) {
+    std::string text = values && values[spec.name] ? values[spec.name].as<std::string>() : spec.default_value;
+    std::string canonical, why;
+    if (!parse_param_value(spec, text, &canonical, &why)) fail("internal error: " + spec.name + ": " + why);
+    p.set(spec.name, canonical);
+  }
+  return p;
+}
+
+// Olympus frames are black outside a rounded octagon; the mask is that shape, as the scope's would be.
+cv::Mat scope_mask(int w, int h) {
+  cv::Mat mask(h, w, CV_8U, cv::Scalar(255));
+  const double cx = 0.5 * (w - 1), cy = 0.5 * (h - 1), r = 0.5 * std::hypot(w, h) * 0.86;
+  for (int v = 0; v < h; ++v)
+    for (int u = 0; u < w; ++u)
+      if (std::hypot(u - cx, v - cy) > r) mask.at<uint8_t>(v, u) = 0;
+  return mask;
+}
+
+struct Appearance {
+  std::string texture;
+  double light_falloff_mm = 25;  // distance at which the scope's light has dropped to half
+  double specular_strength = 0.6, shininess = 40;
+};
+
+// Colour of one pixel: solid texture times the light at the camera (inverse-square-like falloff) with a
+// Blinn-Phong highlight, which is where the lubricated mucosa of a real phantom glints.
+cv::Vec3b shade(const Appearance& a, const Eigen::Vector3f& albedo, float cos_theta, float distance_mm, float noise) {
+  const float falloff = 1.0f / (1.0f + std::pow(distance_mm / static_cast<float>(a.light_falloff_mm), 2.0f));
+  const float diffuse = (0.15f + 0.85f * cos_theta) * falloff * 1.6f;
+  const float specular = static_cast<float>(a.specular_strength) * std::pow(cos_theta, static_cast<float>(a.shininess)) * falloff * 2.0f;
+  cv::Vec3b out;
+  for (int c = 0; c < 3; ++c) {
+    float linear = albedo[c] * diffuse + specular + noise;
+    float srgb = std::pow(std::clamp(linear, 0.0f, 1.0f), 1.0f / 2.2f);
+    out[2 - c] = static_cast<uint8_t>(std::lround(255.0f * srgb));  // BGR for OpenCV
+  }
+  return out;
+}
+
+// A smooth relative distortion field over the image, as a depth network's low-frequency bias.
+cv::Mat distortion_field(int w, int h, double amplitude, Draw& d) {
+  cv::Mat field(h, w, CV_32F, cv::Scalar(0));
+  struct Wave { double fx, fy, phase, amp; };
+  std::vector<Wave> waves;
+  for (int i = 0; i < 4; ++i)
+    waves.push_back({d.uniform(-1.5, 1.5), d.uniform(-1.5, 1.5), d.uniform(0, 2 * kPi), amplitude / 2 * d.uniform(0.5, 1)});
+  for (int v = 0; v < h; ++v)
+    for (int u = 0; u < w; ++u) {
+      double x = static_cast<double>(u) / w, y = static_cast<double>(v) / h, s = 0;
+      for (const auto& wv : waves) s += wv.amp * std::sin(2 * kPi * (wv.fx * x + wv.fy * y) + wv.phase);
+      field.at<float>(v, u) = static_cast<float>(s);
+    }
+  return field;
+}
+
+std::string yaml_text(const YAML::Node& node) {
+  YAML::Emitter e;
+  e << node;
+  return std::string(e.c_str()) + "\n";
+}
+
+YAML::Node flow(const std::vector<double>& v) {
+  YAML::Node n = YAML::Node(v);
+  n.SetStyle(YAML::EmitterStyle::Flow);
+  return n;
+}
+
+}  // namespace
+
+TrajectoryType trajectory_from_name(const std::string& name) {
+  if (name == "simple") return TrajectoryType::Simple;
+  if (name == "moderate") return TrajectoryType::Moderate;
+  if (name == "complex") return TrajectoryType::Complex;
+  fail("unknown trajectory '" + name + "': expected simple, moderate or complex");
+}
+
+void synthesize_sequence(const SequenceSynthSettings& s, const Registry& registry, std::ostream& log) {
+  if (s.frames < 1) fail("synth sequence: --frames must be at least 1");
+  if (std::find(colon_texture_names().begin(), colon_texture_names().end(), s.texture) == colon_texture_names().end())
+    colon_texture(Eigen::Vector3f::Zero(), s.texture);  // throws with the valid names
+  StagedDir staged(s.out_dir, s.overwrite);
+  const std::string dir = staged.path();
+  Draw draw(s.seed * 0x9E3779B97F4A7C15ull + 17);
+
+  Mesh mesh = load_obj(s.mesh_path);
+  std::vector<Eigen::Vector3d> centerline =
+      s.centerline_path.empty() ? estimate_centerline(mesh, 1.0) : resample_polyline(read_centerline(s.centerline_path), 1.0);
+  std::vector<double> radius = estimate_lumen_radius(mesh, centerline);
+  const double length = polyline_length(centerline);
+  const double duration = (s.frames - 1) / s.frame_rate_hz;
+  const double travel = duration * s.speed_mm_s;
+  const double margin = 12;  // keep the camera off the open ends, where the lumen is not closed
+  if (length < travel + 2 * margin)
+    fail(s.mesh_path + ": the lumen is " + std::to_string(std::lround(length)) + " mm long, too short for " +
+         std::to_string(s.frames) + " frames at " + std::to_string(s.speed_mm_s) + " mm/s (needs " +
+         std::to_string(std::lround(travel + 2 * margin)) + " mm)");
+  TrajectorySettings ts;
+  ts.seed = s.seed;
+  ts.speed_mm_s = s.speed_mm_s;
+  ts.start_offset_mm = s.start_mm >= 0 ? s.start_mm : draw.uniform(margin, length - travel - margin);
+
+  // Clocks: the video's frame f is at pose-log time pose_start + f / fps. A real log starts before the video.
+  const double pose_start_time_s = 1.0;
+  std::vector<double> frame_times, log_times;
+  for (int f = 0; f < s.frames; ++f) frame_times.push_back(f / s.frame_rate_hz);
+  const double log_from = -pose_start_time_s + 0.5, log_to = duration + 0.5;  // trajectory time
+  for (double t = log_from; t <= log_to; t += 1.0 / s.pose_rate_hz) log_times.push_back(t);
+  std::vector<Eigen::Isometry3d> C_frames = make_trajectory(centerline, radius, s.trajectory, frame_times, ts);
+  std::vector<Eigen::Isometry3d> C_log = make_trajectory(centerline, radius, s.trajectory, log_times, ts);
+
+  // The hidden model transform, and the hand-eye calibration that relates the robot to the camera (eq. 2).
+  const Eigen::Isometry3d T_gt = random_pose(draw, 30, 60);
+  HandEye he;
+  he.X = random_pose(draw, 25, 40);
+  he.A_cal = random_pose(draw, 60, 300);
+  const Eigen::Isometry3d W = random_pose(draw, 60, 300);  // world <- robot base
+  he.B_cal = W * he.A_cal * he.X;
+  TransformParams perturb;
+  for (int i = 0; i < 3; ++i)
+    perturb[i] = draw.signed_magnitude(s.perturb_rotation_min_deg, s.perturb_rotation_max_deg) * kPi / 180;
+  for (int i = 3; i < 6; ++i) perturb[i] = draw.signed_magnitude(s.perturb_translation_min_mm, s.perturb_translation_max_mm);
+  const Eigen::Isometry3d T_initial = T_gt * transform_from_params(perturb);
+
+  std::vector<double> pose_times;
+  std::vector<Eigen::Isometry3d> robot_poses;
+  for (std::size_t i = 0; i < log_times.size(); ++i) {
+    // The log's own clock reads pose_start + t; --time-offset shifts it against the video.
+    pose_times.push_back(log_times[i] + pose_start_time_s + s.time_offset_s);
+    robot_poses.push_back(robot_pose_from_camera(he, T_gt * C_log[i]));
+  }
+  write_pose_log(join_path(dir, "pose.txt"), pose_times, robot_poses);
+
+  const ComponentInfo& omni = registry.require(ComponentKind::Camera, "omni");
+  YAML::Node camera_yaml = scaled_omni_camera(omni, s.image_scale);
+  auto camera = registry.create<CameraModel>("omni", params_of(omni, camera_yaml));
+  const ComponentInfo& embree = registry.require(ComponentKind::Renderer, "embree");
+  auto renderer = registry.create<Renderer>("embree", params_of(embree, YAML::Node()));
+  renderer->set_mesh(mesh);
+  const int w = camera->width_px(), h = camera->height_px();
+  cv::Mat mask = scope_mask(w, h);
+  write_image(join_path(dir, "mask.png"), mask);
+  RayTable rays = make_ray_table(*camera, mask);
+  make_dirs(join_path(dir, "rgb"));
+  make_dirs(join_path(dir, "depth"));
+  Appearance appearance;
+  appearance.texture = s.texture;
+  RenderResult r;
+  log << "c3reg synth sequence: " << s.frames << " frames " << w << "x" << h << ", mesh " << mesh.triangle_count()
+      << " triangles, lumen " << std::lround(length) << " mm, trajectory starts at " << std::lround(ts.start_offset_mm)
+      << " mm\n";
+  for (int f = 0; f < s.frames; ++f) {
+    renderer->render(rays, C_frames[f], kRenderDepth | kRenderShading | kRenderHitPoint, &r);
+    cv::Mat rgb(h, w, CV_8UC3, cv::Scalar(0, 0, 0));
+    const uint64_t frame_seed = s.seed * 1000003ull + static_cast<uint64_t>(f);
+#pragma omp parallel for schedule(static)
+    for (int v = 0; v < h; ++v) {
+      Rng noise(frame_seed * 7919ull + static_cast<uint64_t>(v));
+      for (int u = 0; u < w; ++u) {
+        const float depth = r.depth_mm.at<float>(v, u);
+        if (depth <= 0) continue;
+        const cv::Vec3f p = r.hit_point_model.at<cv::Vec3f>(v, u);
+        const Eigen::Vector3f albedo = colon_texture(Eigen::Vector3f(p[0], p[1], p[2]), appearance.texture);
+        const float cos_theta = (r.shading.at<float>(v, u) - 0.1f) / 0.9f;
+        const float distance = depth / std::max(1e-3f, rays.ray_camera[rays.index(u, v)].z());
+        rgb.at<cv::Vec3b>(v, u) = shade(appearance, albedo, cos_theta, distance, 0.01f * static_cast<float>(noise.normal()));
+      }
+    }
+    char name[32];
+    std::snprintf(name, sizeof name, "%04d.png", f);
+    write_image(join_path(join_path(dir, "rgb"), name), rgb);
+
+    // Target depth as a network would predict it: a per-frame scale error, a smooth distortion, noise, and the
+    // smoothness of a generator's output; "far" where nothing was hit.
+    Draw frame_draw(frame_seed ^ 0xD1B54A32D192ED03ull);
+    const double scale = 1 + frame_draw.uniform(-s.depth_scale_error, s.depth_scale_error);
+    cv::Mat distortion = distortion_field(w, h, s.depth_distortion, frame_draw);
+    cv::Mat depth(h, w, CV_32F);
+    Rng depth_noise(frame_seed * 31ull + 5);
+    for (int v = 0; v < h; ++v)
+      for (int u = 0; u < w; ++u) {
+        float d = r.depth_mm.at<float>(v, u);
+        depth.at<float>(v, u) =
+            d <= 0 ? 100.0f
+                   : static_cast<float>(d * scale * (1 + distortion.at<float>(v, u)) + s.depth_noise_mm * depth_noise.normal());
+      }
+    cv::GaussianBlur(depth, depth, cv::Size(0, 0), 1.2 * s.image_scale + 0.3);
+    depth.setTo(0, mask == 0);
+    write_image(join_path(join_path(dir, "depth"), name), encode_depth_u16(depth));
+    if ((f + 1) % 20 == 0 || f + 1 == s.frames) log << "  frame " << f + 1 << "/" << s.frames << "\n" << std::flush;
+  }
+
+  auto row_major = [](const Eigen::Isometry3d& T) { return flow(matrix_row_major(T)); };
+  TransformParams p_init = params_from_transform(T_initial), p_gt = params_from_transform(T_gt);
+  YAML::Node config;
+  YAML::Node seq;
+  seq["mesh"] = s.mesh_path[0] == '/' ? s.mesh_path : std::string(std::filesystem::absolute(s.mesh_path).lexically_normal());
+  seq["rgb_folder"] = "rgb";
+  seq["rgb_pattern"] = "%04d.png";
+  seq["mask"] = "mask.png";
+  seq["pose_log"] = "pose.txt";
+  seq["frame_rate_hz"] = s.frame_rate_hz;
+  seq["pose_start_time_s"] = pose_start_time_s;
+  seq["num_frames"] = s.frames;
+  seq["X"] = row_major(he.X);
+  seq["A_cal"] = row_major(he.A_cal);
+  seq["B_cal"] = row_major(he.B_cal);
+  seq["initial_transform"] = flow(std::vector<double>(p_init.data(), p_init.data() + 6));
+  config["sequence"] = seq;
+  config["camera"] = camera_yaml;
+  config["renderer"] = "embree";
+  YAML::Node depth_est;
+  depth_est["plugin"] = "files";
+  depth_est["folder"] = "depth";
+  config["depth_estimator"] = depth_est;
+  config["loss"] = "edge_product";
+  config["optimizer"] = "cmaes";
+  config["seed"] = static_cast<long>(s.seed);
+  std::ostringstream header;
+  header << "# Synthetic sequence made by c3reg " << C3REG_VERSION << " (" << C3REG_GIT_COMMIT << "): seed " << s.seed
+         << ", trajectory " << (s.trajectory == TrajectoryType::Simple ? "simple" : s.trajectory == TrajectoryType::Moderate ? "moderate" : "complex")
+         << ", texture " << s.texture << ".\n# The ground truth is in gt.yaml, which registration never reads.\n";
+  AtomicFile config_file(join_path(dir, "config.yaml"));
+  config_file.write(header.str() + yaml_text(config));
+  config_file.commit();
+
+  YAML::Node gt;
+  YAML::Node gtT;
+  gtT["params"] = flow(std::vector<double>(p_gt.data(), p_gt.data() + 6));
+  gtT["matrix_row_major"] = row_major(T_gt);
+  gt["ground_truth_transform"] = gtT;
+  YAML::Node init;
+  init["params"] = flow(std::vector<double>(p_init.data(), p_init.data() + 6));
+  init["matrix_row_major"] = row_major(T_initial);
+  gt["initial_transform"] = init;
+  gt["perturbation_params"] = flow(std::vector<double>(perturb.data(), perturb.data() + 6));
+  gt["seed"] = static_cast<long>(s.seed);
+  gt["machine"] = machine_summary();
+  gt["c3reg_version"] = C3REG_VERSION;
+  std::vector<std::vector<double>> poses;
+  for (const auto& C : C_frames) poses.push_back(matrix_row_major(T_gt * C));
+  gt["camera_poses_T_world_camera_row_major"] = poses;
+  AtomicFile gt_file(join_path(dir, "gt.yaml"));
+  gt_file.write("# Ground truth of a synthetic c3reg sequence: T_world_model (mm, rad). Registration never reads this.\n" +
+                yaml_text(gt));
+  gt_file.commit();
+  staged.commit();
+  log << "wrote " << staged.final_path() << "\n";
+}
+
+}  // namespace c3reg::synth

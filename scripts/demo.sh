@@ -1,0 +1,18 @@
+#!/usr/bin/env bash
+# The main job on a fresh machine: a procedural phantom, a moderate synthetic sequence with a hidden ground truth,
+# registration from the perturbed start, and the error before and after (the paper's equation 8).
+set -euo pipefail
+BUILD=${BUILD:-build}
+OUT=${OUT:-demo-out}
+SEED=${SEED:-1}
+C3REG="$BUILD/bin/c3reg"
+mkdir -p "$OUT"
+start=$(date +%s)
+"$C3REG" synth phantom --out "$OUT/phantom.obj" --seed "$SEED"
+"$C3REG" synth sequence --mesh "$OUT/phantom.obj" --trajectory moderate --frames ${FRAMES:-100} \
+  --out "$OUT/sequence" --seed "$SEED" --overwrite
+"$C3REG" register "$OUT/sequence/config.yaml" --out "$OUT/registration" --overwrite
+echo
+echo "== error against the hidden ground truth (before = initial transform, after = registered) =="
+"$C3REG" evaluate "$OUT/registration/result.yaml" --gt "$OUT/sequence/gt.yaml" --initial
+echo "demo took $(( $(date +%s) - start )) s on $(nproc) cores; overlays in $OUT/registration/overlays/"

@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages c3reg builds with, skipping what is already there (README says why each is needed).
+set -euo pipefail
+packages=(
+  build-essential cmake git pkg-config
+  libeigen3-dev        # linear algebra: poses, CMA-ES
+  libembree-dev        # CPU raycasting (the renderer plugin)
+  libopencv-dev        # Canny, Gaussian blur, image codecs
+  libyaml-cpp-dev      # configs and results, with line numbers for errors
+  libtinyobjloader-dev # Wavefront OBJ parsing
+  libcli11-dev         # command-line parsing
+  catch2               # the test suite
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  exit 0
+fi
+echo "install-deps: installing ${missing[*]}"
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then
+  command -v sudo >/dev/null || { echo "install-deps: need root (or sudo) to install: ${missing[*]}" >&2; exit 1; }
+  SUDO="sudo"
+fi
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"

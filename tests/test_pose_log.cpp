@@ -1,0 +1,149 @@
+// Robot pose logs: the column-major format, every broken line refused with its line number, slerp between
+// samples, the covered time range, and the write/read round trip.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <unistd.h>
+
+#include "c3reg/atomic_file.h"
+#include "c3reg/error.h"
+#include "c3reg/pose_log.h"
+#include "c3reg/transform.h"
+
+using c3reg::PoseLog;
+using Catch::Matchers::Contains;
+
+namespace {
+
+const double kPi = 3.14159265358979323846;
+
+std::string temp_dir() {
+  static int counter = 0;
+  const std::string dir = "/tmp/c3reg_test_pose_log_" + std::to_string(getpid()) + "_" + std::to_string(counter++);
+  c3reg::make_dirs(dir);
+  return dir;
+}
+
+std::string write_text(const std::string& text) {
+  const std::string path = temp_dir() + "/pose.txt";
+  std::ofstream(path) << text;
+  return path;
+}
+
+// One log line: time then the column-major entries of T.
+std::string line_of(double time_s, const Eigen::Isometry3d& T) {
+  std::string line = std::to_string(time_s);
+  for (double v : c3reg::matrix_column_major(T)) line += "," + std::to_string(v);
+  return line + "\n";
+}
+
+Eigen::Isometry3d rz_deg(double deg, const Eigen::Vector3d& t = Eigen::Vector3d::Zero()) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Eigen::AngleAxisd(deg * kPi / 180, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  T.translation() = t;
+  return T;
+}
+
+const char* kIdentity16 = "1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1";
+
+// A good first sample, a comment, then `bad` on line 3.
+std::string with_bad_line_3(const std::string& bad) {
+  return std::string("0,") + kIdentity16 + "\n# comment\n" + bad + "\n";
+}
+
+}  // namespace
+
+TEST_CASE("pose log: commas or whitespace, comments and blank lines skipped", "[pose_log]") {
+  const std::string path = write_text("# time, 16 values column-major\n\n0," + std::string(kIdentity16) +
+                                      "\n0.5  1 0 0 0  0 1 0 0  0 0 1 0  1 2 3 1\r\n");
+  const PoseLog log(path);
+  REQUIRE(log.times_s().size() == 2);
+  CHECK(log.first_time_s() == 0.0);
+  CHECK(log.last_time_s() == 0.5);
+  CHECK(log.poses()[1].translation().isApprox(Eigen::Vector3d(1, 2, 3)));
+}
+
+TEST_CASE("pose log: column-major, translation is values 13-15 of the 16", "[pose_log]") {
+  // Rz(90°) maps x to y: its first column (values 1-4) is (0, 1, 0, 0).
+  const PoseLog log(write_text("2.0, 0,1,0,0, -1,0,0,0, 0,0,1,0, 10,20,30,1\n"));
+  const Eigen::Isometry3d A = log.at(2.0);
+  CHECK(A.translation().isApprox(Eigen::Vector3d(10, 20, 30)));
+  CHECK((A.linear() * Eigen::Vector3d::UnitX()).isApprox(Eigen::Vector3d::UnitY()));
+}
+
+TEST_CASE("pose log: each broken line is refused with its line number", "[pose_log]") {
+  struct Case {
+    const char* line;
+    const char* message;
+  };
+  const Case cases[] = {
+      {"1, 1,0,0,0, 0,1,0,0, 0,0,1", "expected 17 values (time + 16 matrix entries), found 12"},
+      {"1, 1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1, 7", "found 18"},
+      {"1, 1,0,0,0, 0,1,0,0, 0,0,1,0, 0,abc,0,1", "value 15 of 17 ('abc') is not a number"},
+      {"1, 1,0,0,0, 0,1,0,0, 0,0,1,0, 0,,0,1", "value 15 of 17 ('') is not a number"},
+      {"0, 1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1", "timestamps must increase"},
+      {"1, 1.1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1", "not orthonormal"},
+      {"1, -1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1", "det(R)"},
+      {"1, 1,0,0,1, 0,1,0,0, 0,0,1,0, 0,0,0,1", "bottom row is 1 0 0 1, expected 0 0 0 1"},
+  };
+  for (const Case& c : cases) {
+    INFO(c.line);
+    const std::string path = write_text(with_bad_line_3(c.line));
+    REQUIRE_THROWS_WITH(PoseLog(path), Contains(path + ":3: ") && Contains(c.message));
+  }
+}
+
+TEST_CASE("pose log: missing file and empty log are refused naming the file", "[pose_log]") {
+  const std::string missing = temp_dir() + "/no_such_pose.txt";
+  REQUIRE_THROWS_WITH(PoseLog(missing), Contains(missing) && Contains("cannot open"));
+  const std::string empty = write_text("# only a comment\n\n");
+  REQUIRE_THROWS_WITH(PoseLog(empty), Contains(empty) && Contains("no sample"));
+}
+
+TEST_CASE("pose log: slerp and linear translation between samples", "[pose_log]") {
+  const Eigen::Isometry3d A0 = rz_deg(0), A1 = rz_deg(90, Eigen::Vector3d(10, -4, 2));
+  const PoseLog log(write_text(line_of(0, A0) + line_of(2, A1)));
+
+  CHECK(log.at(0).isApprox(A0, 1e-12));
+  CHECK(log.at(2).isApprox(A1, 1e-12));
+
+  const Eigen::Isometry3d mid = log.at(1);
+  const Eigen::AngleAxisd rotation(mid.linear());
+  CHECK(rotation.angle() * 180 / kPi == Approx(45).margin(1e-9));
+  CHECK(rotation.axis().isApprox(Eigen::Vector3d::UnitZ()));
+  CHECK(mid.translation().isApprox(Eigen::Vector3d(5, -2, 1)));
+
+  const Eigen::AngleAxisd quarter(log.at(0.5).linear());
+  CHECK(quarter.angle() * 180 / kPi == Approx(22.5).margin(1e-9));
+}
+
+TEST_CASE("pose log: a time outside the covered range is refused", "[pose_log]") {
+  const std::string path = write_text(line_of(1, rz_deg(0)) + line_of(3, rz_deg(10)));
+  const PoseLog log(path);
+  REQUIRE_THROWS_WITH(log.at(0.5), Contains(path) && Contains("time 0.5 s") && Contains("[1, 3] s"));
+  REQUIRE_THROWS_WITH(log.at(3.25), Contains(path) && Contains("time 3.25 s"));
+  REQUIRE_THROWS_AS(log.at(std::nan("")), c3reg::Error);
+}
+
+TEST_CASE("pose log: write then read gives back the same samples", "[pose_log]") {
+  std::vector<double> times_s;
+  std::vector<Eigen::Isometry3d> poses;
+  for (int i = 0; i < 5; ++i) {
+    times_s.push_back(0.1 * i + 1.0 / 3.0);
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.linear() = Eigen::Quaterniond(Eigen::Vector4d::Random().normalized()).toRotationMatrix();
+    T.translation() = Eigen::Vector3d::Random() * 100;
+    poses.push_back(T);
+  }
+  const std::string path = temp_dir() + "/written.txt";
+  c3reg::write_pose_log(path, times_s, poses);
+  const PoseLog log(path);
+  REQUIRE(log.times_s() == times_s);  // %.17g round-trips doubles exactly
+  for (std::size_t i = 0; i < poses.size(); ++i) CHECK(log.poses()[i].isApprox(poses[i], 1e-14));
+
+  std::vector<double> backwards = times_s;
+  std::swap(backwards[1], backwards[2]);
+  REQUIRE_THROWS_WITH(c3reg::write_pose_log(path, backwards, poses), Contains(path) && Contains("do not increase"));
+}
