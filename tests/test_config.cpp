@@ -1,0 +1,94 @@
+// Config validation: unknown keys with a suggestion and line, wrong types and ranges, unknown plugins, --set.
+#include <catch2/catch.hpp>
+
+#include "c3reg/config.h"
+#include "c3reg/error.h"
+#include "c3reg/params.h"
+#include "c3reg/plugin.h"
+#include "c3reg/run_config.h"
+
+using c3reg::Config;
+using c3reg::ParamSpec;
+using Catch::Matchers::Contains;
+
+namespace {
+const std::vector<ParamSpec> kSpecs = {ParamSpec::Int("population", 100, 4, 100000, "population size"),
+                                       ParamSpec::Double("sigma0", 0.1, 1e-9, 2, "unit box", "initial step"),
+                                       ParamSpec::Choice("mode", "a", {"a", "b"}, "a choice"),
+                                       ParamSpec::DoubleList("bounds", "[1, 2, 3]", 3, "mm", "three numbers")};
+
+std::string error_of(const Config& config, const std::string& section) {
+  try {
+    c3reg::resolve_params(config, section, config.root()[section], kSpecs);
+  } catch (const c3reg::Error& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+TEST_CASE("defaults fill in what a section leaves out") {
+  Config c = Config::from_string("optimizer:\n  population: 50\n", "run.yaml");
+  c3reg::Params p = c3reg::resolve_params(c, "optimizer", c.root()["optimizer"], kSpecs);
+  CHECK(p.get_int("population") == 50);
+  CHECK(p.get_double("sigma0") == Approx(0.1));
+  CHECK(p.get_doubles("bounds") == std::vector<double>{1, 2, 3});
+}
+
+TEST_CASE("an unknown key names the file, the line, the key and the nearest valid name") {
+  Config c = Config::from_string("seed: 3\noptimizer:\n  sigma0: 0.2\n  populaton: 50\n", "run.yaml");
+  std::string e = error_of(c, "optimizer");
+  CHECK_THAT(e, Contains("run.yaml:4"));
+  CHECK_THAT(e, Contains("populaton"));
+  CHECK_THAT(e, Contains("did you mean 'population'"));
+}
+
+TEST_CASE("a wrong type or an out-of-range value names the file, line and allowed range") {
+  CHECK_THAT(error_of(Config::from_string("o:\n  population: many\n", "a.yaml"), "o"), Contains("a.yaml:2"));
+  CHECK_THAT(error_of(Config::from_string("o:\n  population: many\n", "a.yaml"), "o"), Contains("whole number"));
+  std::string range = error_of(Config::from_string("o:\n\n  sigma0: -1\n", "b.yaml"), "o");
+  CHECK_THAT(range, Contains("b.yaml:3"));
+  CHECK_THAT(range, Contains("[1e-09, 2]"));
+  CHECK_THAT(error_of(Config::from_string("o:\n  mode: c\n", "c.yaml"), "o"), Contains("one of {a, b}"));
+  CHECK_THAT(error_of(Config::from_string("o:\n  bounds: [1, 2]\n", "d.yaml"), "o"), Contains("a list of 3 numbers"));
+  CHECK_THAT(error_of(Config::from_string("o:\n  population: [1, 2]\n", "e.yaml"), "o"), Contains("e.yaml:2"));
+}
+
+TEST_CASE("--set overrides a value and is checked the same way, naming itself") {
+  Config c = Config::from_string("o:\n  population: 50\n", "run.yaml");
+  c.apply_override("o.population=60");
+  CHECK(c3reg::resolve_params(c, "o", c.root()["o"], kSpecs).get_int("population") == 60);
+  c.apply_override("o.population=2");
+  CHECK_THAT(error_of(c, "o"), Contains("--set o.population=2"));
+  CHECK_THROWS_WITH(c.apply_override("o.population"), Contains("KEY=VALUE"));
+  // A component given by name is promoted to a mapping so its parameters can be set.
+  Config d = Config::from_string("loss: edge_ncc\n", "run.yaml");
+  d.apply_override("loss.weight=2");
+  CHECK(d.root()["loss"]["plugin"].as<std::string>() == "edge_ncc");
+  CHECK(d.root()["loss"]["weight"].as<double>() == 2);
+}
+
+TEST_CASE("YAML syntax errors name the line") {
+  CHECK_THROWS_WITH(Config::from_string("a: [1, 2\nb: 3\n", "bad.yaml"), Contains("bad.yaml:"));
+}
+
+TEST_CASE("the whole run config is checked: unknown sections and unknown plugins") {
+  c3reg::Registry registry;
+  c3reg::load_plugins(&registry, {});
+  Config misspelt = Config::from_string("keyframe:\n  K: 3\n", "run.yaml");
+  CHECK_THROWS_WITH(c3reg::resolve_run_config(misspelt, registry), Contains("did you mean 'keyframes'"));
+  Config unknown = Config::from_string("loss: edge_prodcut\n", "run.yaml");
+  CHECK_THROWS_WITH(c3reg::resolve_run_config(unknown, registry), Contains("run.yaml:1"));
+  CHECK_THROWS_WITH(c3reg::resolve_run_config(unknown, registry), Contains("did you mean 'edge_product'"));
+  Config ok = Config::from_string("keyframes:\n  K: 3\noptimizer:\n  plugin: cmaes\n  population: 20\n", "run.yaml");
+  c3reg::RunConfig run = c3reg::resolve_run_config(ok, registry);
+  CHECK(run.keyframes.K == 3);
+  CHECK(run.optimizer.params.get_int("population") == 20);
+  CHECK(run.optimizer.params.get_int("seed") == run.seed);  // the run's seed reaches the optimizer
+  CHECK(c3reg::resolved_config_yaml(run)["optimizer"]["population"].as<int>() == 20);
+}
+
+TEST_CASE("nearest_name suggests only plausible typos") {
+  CHECK(c3reg::nearest_name("sigam0", {"sigma0", "population"}) == "sigma0");
+  CHECK(c3reg::nearest_name("zzzzzz", {"sigma0", "population"}).empty());
+}

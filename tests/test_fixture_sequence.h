@@ -1,0 +1,28 @@
+// A small synthetic sequence shared by the end-to-end and bad-input tests, made once per build tree through the
+// c3reg program itself (synth phantom, synth sequence). ctest runs test cases as parallel processes: generation is
+// staged and renamed, so a second process that loses the race simply uses the first one's folder.
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+#include "test_helpers.h"
+
+namespace c3reg_test {
+
+inline std::string small_sequence_dir() {
+  const std::string root = std::string(C3REG_BINARY_DIR) + "/test_data";
+  const std::string seq = root + "/small_sequence";
+  if (std::filesystem::exists(seq + "/gt.yaml")) return seq;
+  std::filesystem::create_directories(root);
+  if (!std::filesystem::exists(root + "/phantom.obj")) {
+    const std::string tmp = root + "/phantom." + std::to_string(getpid()) + ".obj";
+    run_c3reg("synth phantom --out " + tmp + " --seed 7 --length 110");
+    std::filesystem::rename(tmp, root + "/phantom.obj");
+  }
+  run_c3reg("synth sequence --mesh " + root + "/phantom.obj --trajectory moderate --frames 30 --scale 0.25 --seed 7 --out " +
+            seq);
+  return seq;
+}
+
+}  // namespace c3reg_test

@@ -1,0 +1,57 @@
+// Small helpers shared by the tests: temporary folders, running the c3reg program, writing files.
+#pragma once
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+namespace c3reg_test {
+
+// A fresh folder under the system's temp dir, removed when the test ends.
+class TempDir {
+ public:
+  explicit TempDir(const std::string& tag) {
+    std::string pattern = (std::filesystem::temp_directory_path() / ("c3reg_" + tag + "_XXXXXX")).string();
+    path_ = mkdtemp(pattern.data()) ? pattern : "";
+  }
+  ~TempDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path_, ec);
+  }
+  const std::string& path() const { return path_; }
+  std::string operator/(const std::string& name) const { return path_ + "/" + name; }
+
+ private:
+  std::string path_;
+};
+
+inline void write_file(const std::string& path, const std::string& text) {
+  std::ofstream out(path);
+  out << text;
+}
+
+struct RunResult {
+  int exit_code;
+  std::string output;  // stdout and stderr
+};
+
+// Runs the built c3reg program with `args` (shell words) and captures its output.
+inline RunResult run_c3reg(const std::string& args) {
+  std::string cmd = std::string(C3REG_BINARY_DIR) + "/bin/c3reg " + args + " 2>&1";
+  RunResult r{-1, ""};
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (!pipe) return r;
+  std::array<char, 4096> buf;
+  while (std::size_t n = std::fread(buf.data(), 1, buf.size(), pipe)) r.output.append(buf.data(), n);
+  int status = pclose(pipe);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+}  // namespace c3reg_test
