@@ -1,0 +1,79 @@
+// (mu/mu_w, lambda)-CMA-ES over the unit box [-1, 1]^n: the evolutionary optimizer the C3VD registration uses to
+// refine the model transform. Pure algorithm (Eigen only); the plugin adapter maps config parameters onto it.
+//
+// References:
+//   N. Hansen, "The CMA Evolution Strategy: A Tutorial", arXiv:1604.00772, 2016 (Table 1 / Appendix A: all
+//   strategy parameters and update equations below, including the negative weights of active CMA).
+//   N. Hansen, A. Ostermeier, "Completely Derandomized Self-Adaptation in Evolution Strategies", Evolutionary
+//   Computation 9(2), 2001 (cumulation, path-length step-size control).
+//
+// Defaults (n = dimension, lambda = population, tutorial notation):
+//   w'_i = ln((lambda+1)/2) - ln i, i = 1..lambda; mu = floor(lambda/2) positive weights summing to 1;
+//   mu_eff = (sum w_i)^2 / sum w_i^2 over the positive ones; negative weights scaled by
+//   min(1 + c_1/c_mu, 1 + 2 mu_eff^-/(mu_eff + 2), (1 - c_1 - c_mu)/(n c_mu)).
+//   c_sigma = (mu_eff + 2)/(n + mu_eff + 5); d_sigma = 1 + 2 max(0, sqrt((mu_eff-1)/(n+1)) - 1) + c_sigma;
+//   c_c = (4 + mu_eff/n)/(n + 4 + 2 mu_eff/n); c_1 = 2/((n+1.3)^2 + mu_eff);
+//   c_mu = min(1 - c_1, 2 (mu_eff - 2 + 1/mu_eff)/((n+2)^2 + mu_eff)); c_m = 1;
+//   h_sigma = [|p_sigma| / sqrt(1 - (1-c_sigma)^(2(g+1))) < (1.4 + 2/(n+1)) E|N(0,I)|];
+//   eigendecomposition of C redone only when lambda/((c_1 + c_mu) n 10) evaluations have passed.
+// Bounds: samples are mapped into the box by a transformation that is the identity on [-0.9, 0.9] (Hansen's
+// pycma BoundTransform kind of boundary handling), so the objective never sees a point outside it.
+// The population defaults to 100 and sigma0 to 0.1 (the paper's values), not to Hansen's 4 + 3 ln n.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "c3reg/optimizer.h"
+
+namespace c3reg {
+
+struct CmaEsSettings {
+  int population = 100;       // lambda, >= 4
+  double sigma0 = 0.1;        // initial step size, unit-box units, > 0
+  uint64_t seed = 1;
+  int max_generations = 300;  // >= 1
+  long max_evaluations = 0;   // 0 = none; checked after each generation, so it may be passed by < population
+  // Stop when the largest coordinate standard deviation sigma * sqrt(max_i C_ii) (what reports call "sigma")
+  // falls below this (Hansen's TolX); 0 disables.
+  double tol_sigma = 1e-4;
+  // Stop when the range of the best values over the last tol_fun_generations generations together with all values
+  // of the current population is below this (Hansen's TolFun); 0 disables.
+  double tol_fun = 1e-9;
+  int tol_fun_generations = 10;  // >= 1
+  // Map every sample into [-1, 1]^n (see cmaes.cpp for how and why); false only for tests on unbounded problems.
+  bool bounded = true;
+  bool record_trace = false;     // keep one CmaEsTraceRow per generation
+};
+
+// One generation of the state, for replaying a run.
+struct CmaEsTraceRow {
+  int generation = 0;
+  long evaluations = 0;
+  double sigma = 0;              // the step size sigma itself
+  double coordinate_sigma = 0;   // sigma * sqrt(max_i C_ii), what tol_sigma compares
+  double generation_best = 0;    // best value of this generation (+inf if none was finite)
+  double best_value = 0;         // best value so far
+  Eigen::VectorXd mean;          // distribution mean after this generation's update, mapped into the box
+};
+
+class CmaEs {
+ public:
+  // Throws c3reg::Error naming the setting and its constraint when a setting is out of range.
+  explicit CmaEs(const CmaEsSettings& settings);
+
+  // Minimizes objective from x0 (inside [-1, 1]^n when bounded; its size is the dimension). Each generation is
+  // one call of objective with `population` points. NaN/inf values rank worst and never become the best.
+  OptimizerResult minimize(const BatchObjective& objective, const Eigen::VectorXd& x0,
+                                  const std::function<void(const GenerationReport&)>& on_generation);
+
+  const std::vector<CmaEsTraceRow>& trace() const { return trace_; }  // of the last minimize()
+
+ private:
+  CmaEsSettings settings_;
+  std::vector<CmaEsTraceRow> trace_;
+};
+
+}  // namespace c3reg
