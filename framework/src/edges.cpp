@@ -81,10 +81,12 @@ void clamp_inside(const cv::Mat& valid, cv::Mat* blurred) {
 
 void validate_edge_settings(const EdgeSettings& s) {
   auto bad = [](const std::string& what) { throw Error("edge settings: " + what); };
-  if (!(s.sigma_px >= 0 && s.sigma_px <= 100)) bad("sigma_px = " + std::to_string(s.sigma_px) + ": must be in [0, 100]");
+  if (!(s.sigma_px >= 0 && s.sigma_px <= 100))
+    bad("sigma_px = " + std::to_string(s.sigma_px) + ": must be in [0, 100]");
   if (!(s.canny_low >= 0)) bad("canny_low = " + std::to_string(s.canny_low) + ": must be >= 0");
   if (!(s.canny_high >= s.canny_low))
-    bad("canny_high = " + std::to_string(s.canny_high) + ": must be >= canny_low (" + std::to_string(s.canny_low) + ")");
+    bad("canny_high = " + std::to_string(s.canny_high) + ": must be >= canny_low (" + std::to_string(s.canny_low) +
+        ")");
   if (s.aperture != 3 && s.aperture != 5 && s.aperture != 7)
     bad("aperture = " + std::to_string(s.aperture) + ": must be 3, 5 or 7");
   if (!(s.max_depth_mm > kEdgeMinDepthMm))
@@ -135,7 +137,8 @@ cv::Mat make_valid_mask(const cv::Mat& scope_mask, int erosion_px) {
   if (erosion_px < 0) throw Error("make_valid_mask: erosion_px = " + std::to_string(erosion_px) + ": must be >= 0");
   cv::Mat valid = scope_mask != 0;  // 0/255
   if (erosion_px > 0) {
-    const cv::Mat disc = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * erosion_px + 1, 2 * erosion_px + 1));
+    const int size = 2 * erosion_px + 1;
+    const cv::Mat disc = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(size, size));
     // The default border value of erode is "no erosion from outside", as the header promises.
     cv::erode(valid, valid, disc);
   }
