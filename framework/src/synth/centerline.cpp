@@ -172,9 +172,15 @@ class FaceGrid {
 
   // Faces whose cell may hold part of the plane (point, normal) within `reach` of the point.
   void near_plane(const Vec3& point, const Vec3& normal, double reach, std::vector<int>& out) const {
+    const double slab = 0.5 * std::sqrt(3.0) * cell_ + extent_;
+    visit(point, reach, out, [&](const Vec3& d) { return std::abs(d.dot(normal)) <= slab; });
+  }
+
+ private:
+  template <class Keep>
+  void visit(const Vec3& point, double reach, std::vector<int>& out, Keep keep) const {
     out.clear();
-    const double half_diagonal = 0.5 * std::sqrt(3.0) * cell_;
-    const double slab = half_diagonal + extent_, ball = reach + half_diagonal;
+    const double ball = reach + 0.5 * std::sqrt(3.0) * cell_ + extent_;
     int lo[3], hi[3];
     for (int a = 0; a < 3; ++a) {
       lo[a] = coord(point - Vec3::Constant(reach), a);
@@ -183,15 +189,13 @@ class FaceGrid {
     for (int x = lo[0]; x <= hi[0]; ++x)
       for (int y = lo[1]; y <= hi[1]; ++y)
         for (int z = lo[2]; z <= hi[2]; ++z) {
-          const Vec3 centre = lo_ + cell_ * Vec3(x + 0.5, y + 0.5, z + 0.5);
-          const Vec3 d = centre - point;
-          if (std::abs(d.dot(normal)) > slab || d.squaredNorm() > ball * ball) continue;
+          const Vec3 d = lo_ + cell_ * Vec3(x + 0.5, y + 0.5, z + 0.5) - point;  // from the point to the cell centre
+          if (d.squaredNorm() > ball * ball || !keep(d)) continue;
           const int c = index(x, y, z);
           out.insert(out.end(), face_.begin() + start_[c], face_.begin() + start_[c + 1]);
         }
   }
 
- private:
   int coord(const Vec3& p, int axis) const {
     return std::clamp(static_cast<int>(std::floor((p[axis] - lo_[axis]) / cell_)), 0, size_[axis] - 1);
   }
@@ -404,10 +408,14 @@ std::vector<Vec3> estimate_centerline(const Mesh& tube, double spacing_mm) {
     radii.push_back((v[i] - band_sum[b] / band_count[b]).norm());
   }
   const double radius = median(radii);
-  const int tangent_span = std::max(1, static_cast<int>(std::lround(0.5 * radius / spacing_mm)));
-  const double sigma_points = 0.15 * radius / spacing_mm;
+  // Slices every 5 % of a radius at most: closer ones would see the same section. Strong smoothing (half a
+  // radius) because a real colon's section centroids wander with its haustra, and the wander would otherwise tilt
+  // the next pass's slicing planes and grow.
+  const double step = std::max(spacing_mm, 0.05 * radius);
+  const int tangent_span = std::max(1, static_cast<int>(std::lround(0.5 * radius / step)));
+  const double sigma_points = 0.5 * radius / step;
 
-  std::vector<Vec3> line = resample_polyline(smooth(resample_polyline(guess, spacing_mm), 2 * sigma_points), spacing_mm);
+  std::vector<Vec3> line = resample_polyline(smooth(resample_polyline(guess, step), 2 * sigma_points), step);
   const FaceGrid grid(v, tube.faces, radius / 5.0);
   std::vector<int> candidates;
   for (int pass = 0; pass < 4; ++pass) {
@@ -415,15 +423,16 @@ std::vector<Vec3> estimate_centerline(const Mesh& tube, double spacing_mm) {
     std::vector<Vec3> refined;
     refined.push_back(line.front());
     for (std::size_t k = 1; k + 1 < line.size(); ++k) {
-      const Slice s = slice_at(v, tube.faces, grid, line[k], t[k], 3.0 * radius, candidates);
       // An open contour means the plane runs out of the mesh (an end cut obliquely, or a hole): skip it.
-      if (s.closed) refined.push_back(s.centroid);
+      const Slice s = slice_at(v, tube.faces, grid, line[k], t[k], 3.0 * radius, candidates);
+      // Keep the points in order along the tube, so that no zig-zag survives into the next pass.
+      if (s.closed && (s.centroid - refined.back()).dot(t[k]) > 0) refined.push_back(s.centroid);
     }
     refined.push_back(line.back());
     if (refined.size() < 3) fail("estimate_centerline: no closed cross-section found; is the mesh a tube?");
-    line = resample_polyline(smooth(resample_polyline(refined, spacing_mm), sigma_points), spacing_mm);
+    line = resample_polyline(smooth(resample_polyline(refined, step), sigma_points), step);
   }
-  return line;
+  return resample_polyline(line, spacing_mm);
 }
 
 }  // namespace c3reg::synth

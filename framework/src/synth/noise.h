@@ -3,6 +3,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cstdint>
 
 namespace c3reg::synth {
@@ -16,5 +17,11 @@ double fbm(const Eigen::Vector3d& p, int octaves, uint64_t seed);
 // Ridged fractal noise in [0, 1]: close to 1 along thin, branching zero-crossing lines of the gradient noise
 // (vessel-like), small elsewhere.
 double ridged(const Eigen::Vector3d& p, int octaves, uint64_t seed);
+
+// 0 below e0, 1 above e1, a C1 ramp between: for soft band edges and thresholds.
+inline double smoothstep(double e0, double e1, double x) {
+  const double t = std::clamp((x - e0) / (e1 - e0), 0.0, 1.0);
+  return t * t * (3.0 - 2.0 * t);
+}
 
 }  // namespace c3reg::synth

@@ -21,11 +21,6 @@ constexpr int kDefaultSegments = 384;
 constexpr double kBendSafety = 3.5;
 constexpr double kTableStepMm = 0.05;  // arc-length step of the frame table
 
-double smoothstep(double e0, double e1, double x) {
-  const double t = std::clamp((x - e0) / (e1 - e0), 0.0, 1.0);
-  return t * t * (3.0 - 2.0 * t);
-}
-
 double wrap_angle(double a) {  // to (-π, π]
   a = std::fmod(a + M_PI, kTwoPi);
   if (a < 0) a += kTwoPi;
@@ -226,8 +221,8 @@ class PhantomModel {
       Fold f;
       f.s_mm = s;
       f.depth_fraction = rng.uniform(settings_.fold_depth_min, settings_.fold_depth_max);
-      f.sigma_front_mm = rng.uniform(1.3, 2.2);
-      f.sigma_back_mm = rng.uniform(1.0, 1.8);
+      f.sigma_front_mm = rng.uniform(1.0, 1.6);
+      f.sigma_back_mm = rng.uniform(0.6, 1.0);
       for (int c = 0; c < 3; ++c) {
         f.offset_mm[c] = rng.uniform(-3.0, 3.0);
         f.bow_mm[c] = rng.uniform(-3.0, 3.0);

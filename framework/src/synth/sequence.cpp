@@ -162,15 +162,17 @@ void synthesize_sequence(const SequenceSynthSettings& s, const Registry& registr
   const double length = polyline_length(centerline);
   const double duration = (s.frames - 1) / s.frame_rate_hz;
   const double travel = duration * s.speed_mm_s;
-  const double margin = 12;  // keep the camera off the open ends, where the lumen is not closed
-  if (length < travel + 2 * margin)
+  // Keep the camera off the open ends, and keep lumen ahead of it: looking out of an open end shows one circle
+  // and no folds, which no real colonoscopy frame looks like.
+  const double margin = 12, view_ahead = 90;
+  if (length < travel + margin + view_ahead)
     fail(s.mesh_path + ": the lumen is " + std::to_string(std::lround(length)) + " mm long, too short for " +
          std::to_string(s.frames) + " frames at " + std::to_string(s.speed_mm_s) + " mm/s (needs " +
-         std::to_string(std::lround(travel + 2 * margin)) + " mm)");
+         std::to_string(std::lround(travel + margin + view_ahead)) + " mm)");
   TrajectorySettings ts;
   ts.seed = s.seed;
   ts.speed_mm_s = s.speed_mm_s;
-  ts.start_offset_mm = s.start_mm >= 0 ? s.start_mm : draw.uniform(margin, length - travel - margin);
+  ts.start_offset_mm = s.start_mm >= 0 ? s.start_mm : draw.uniform(margin, length - travel - view_ahead);
 
   // Clocks: the video's frame f is at pose-log time pose_start + f / fps. A real log starts before the video.
   const double pose_start_time_s = 1.0;
@@ -286,7 +288,22 @@ void synthesize_sequence(const SequenceSynthSettings& s, const Registry& registr
   depth_est["folder"] = "depth";
   config["depth_estimator"] = depth_est;
   config["loss"] = "edge_product";
-  config["optimizer"] = "cmaes";
+  // Coarse to fine: the paper's CMA-ES (100 samples, σ 0.1) over the full bounds at 1/8 scale, then a smaller
+  // population over bounds shrunk to a quarter about that result at 1/4 scale, where each sample costs 4× more.
+  YAML::Node registration;
+  registration["scales"] = flow({0.125, 0.25});
+  config["registration"] = registration;
+  YAML::Node coarse, fine;
+  coarse["plugin"] = "cmaes";
+  coarse["population"] = 100;
+  coarse["sigma0"] = 0.1;
+  coarse["tol_sigma"] = 0.01;
+  fine["plugin"] = "cmaes";
+  fine["population"] = 24;
+  fine["sigma0"] = 0.3;
+  fine["tol_sigma"] = 0.002;
+  config["optimizer"].push_back(coarse);
+  config["optimizer"].push_back(fine);
   config["seed"] = static_cast<long>(s.seed);
   std::ostringstream header;
   header << "# Synthetic sequence made by c3reg " << C3REG_VERSION << " (" << C3REG_GIT_COMMIT << "): seed " << s.seed

@@ -18,7 +18,7 @@ struct PhantomSettings {
   int segments_around = 0;  // vertices per ring; 0 = auto (384, about 0.35 mm apart at a 21 mm radius)
   double min_radius_mm = 14, max_radius_mm = 28;  // range of the smooth base radius (before haustra and folds)
   double fold_spacing_min_mm = 20, fold_spacing_max_mm = 35;
-  double fold_depth_min = 0.14, fold_depth_max = 0.24;  // fold height as a fraction of the local base radius
+  double fold_depth_min = 0.24, fold_depth_max = 0.36;  // fold height as a fraction of the local base radius
   double haustrum_bulge = 0.06;  // outward bulge between folds, fraction of the base radius
   int polyp_count = 1;           // sessile polyps, each 5-10 mm across
   double relief_mm = 0.25;       // amplitude of the multi-octave surface noise
