@@ -100,7 +100,7 @@ TEST_CASE("a malformed mesh is refused with its line; an unknown key with its su
   auto r = b.run("--set sequence.mesh=" + b.dir / "bad.obj");
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.output, Contains("bad.obj:3"));
-  auto k = b.run("--set optimizer.populaton=5");
+  auto k = b.run("--set optimizer.1.populaton=5");
   CHECK(k.exit_code == 1);
   CHECK_THAT(k.output, Contains("did you mean 'population'"));
   CHECK_FALSE(b.result_left());

@@ -54,7 +54,7 @@ TEST_CASE("a wrong type or an out-of-range value names the file, line and allowe
   CHECK_THAT(error_of(Config::from_string("o:\n  population: [1, 2]\n", "e.yaml"), "o"), Contains("e.yaml:2"));
 }
 
-TEST_CASE("--set overrides a value and is checked the same way, naming itself") {
+TEST_CASE("a --set override changes a value and is checked the same way, naming itself") {
   Config c = Config::from_string("o:\n  population: 50\n", "run.yaml");
   c.apply_override("o.population=60");
   CHECK(c3reg::resolve_params(c, "o", c.root()["o"], kSpecs).get_int("population") == 60);
@@ -83,9 +83,31 @@ TEST_CASE("the whole run config is checked: unknown sections and unknown plugins
   Config ok = Config::from_string("keyframes:\n  K: 3\noptimizer:\n  plugin: cmaes\n  population: 20\n", "run.yaml");
   c3reg::RunConfig run = c3reg::resolve_run_config(ok, registry);
   CHECK(run.keyframes.K == 3);
-  CHECK(run.optimizer.params.get_int("population") == 20);
-  CHECK(run.optimizer.params.get_int("seed") == run.seed);  // the run's seed reaches the optimizer
+  REQUIRE(run.optimizer_stages.size() == run.registration.scales.size());
+  for (const auto& stage : run.optimizer_stages) CHECK(stage.params.get_int("population") == 20);
+  CHECK(run.optimizer_stages[0].params.get_int("seed") == run.seed);  // the run's seed reaches the optimizer
   CHECK(c3reg::resolved_config_yaml(run)["optimizer"]["population"].as<int>() == 20);
+}
+
+TEST_CASE("optimizer may be a list with one stage per scale, and the counts must agree") {
+  c3reg::Registry registry;
+  c3reg::load_plugins(&registry, {});
+  Config two = Config::from_string(
+      "registration:\n  scales: [0.125, 0.25]\noptimizer:\n  - {plugin: cmaes, population: 50}\n"
+      "  - {plugin: cmaes, population: 12, sigma0: 0.3}\n", "run.yaml");
+  c3reg::RunConfig run = c3reg::resolve_run_config(two, registry);
+  REQUIRE(run.optimizer_stages.size() == 2);
+  CHECK(run.optimizer_stages[0].params.get_int("population") == 50);
+  CHECK(run.optimizer_stages[1].params.get_int("population") == 12);
+  CHECK(c3reg::resolved_config_yaml(run)["optimizer"].size() == 2);
+  two.apply_override("optimizer.2.population=30");
+  CHECK(c3reg::resolve_run_config(two, registry).optimizer_stages[1].params.get_int("population") == 30);
+  CHECK_THROWS_WITH(two.apply_override("optimizer.3.population=30"), Contains("stage number from 1 to 2"));
+  Config mismatch = Config::from_string("registration:\n  scales: [0.125]\noptimizer: [cmaes, cmaes]\n", "run.yaml");
+  CHECK_THROWS_WITH(c3reg::resolve_run_config(mismatch, registry), Contains("one optimizer per scale"));
+  Config typo = Config::from_string("registration:\n  scales: [0.1, 0.2]\noptimizer:\n  - cmaes\n  - {plugin: cmaes, populaton: 3}\n",
+                                    "run.yaml");
+  CHECK_THROWS_WITH(c3reg::resolve_run_config(typo, registry), Contains("run.yaml:5"));
 }
 
 TEST_CASE("nearest_name suggests only plausible typos") {

@@ -22,7 +22,7 @@ TEST_CASE("a small registration reduces the error against the hidden ground trut
   REQUIRE(std::filesystem::exists(seq + "/config.yaml"));
   c3reg_test::TempDir out("e2e");
   auto reg = c3reg_test::run_c3reg("register " + seq + "/config.yaml --quiet --out " + out / "result" +
-                                   " --set keyframes.K=3 --set optimizer.population=24 --set optimizer.max_generations=40"
+                                   " --set keyframes.K=3 --set optimizer.1.population=24 --set optimizer.1.max_generations=40"
                                    " --set registration.scales=[0.5,1]");
   INFO(reg.output);
   REQUIRE(reg.exit_code == 0);
@@ -39,7 +39,7 @@ TEST_CASE("a small registration reduces the error against the hidden ground trut
   YAML::Node result = YAML::LoadFile(out / "result/result.yaml");
   CHECK(result["final_transform"]["matrix_row_major"].size() == 16);
   CHECK(result["seed"].as<int>() == 7);
-  CHECK(result["config"]["optimizer"]["population"].as<int>() == 24);
+  CHECK(result["config"]["optimizer"][0]["population"].as<int>() == 24);
   CHECK(result["config"]["keyframes"]["K"].as<int>() == 3);
   CHECK_FALSE(result["machine"].as<std::string>().empty());
   CHECK(result["loss_final"].as<double>() < result["loss_initial"].as<double>());

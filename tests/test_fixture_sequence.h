@@ -17,7 +17,7 @@ inline std::string small_sequence_dir() {
   std::filesystem::create_directories(root);
   if (!std::filesystem::exists(root + "/phantom.obj")) {
     const std::string tmp = root + "/phantom." + std::to_string(getpid()) + ".obj";
-    run_c3reg("synth phantom --out " + tmp + " --seed 7 --length 110");
+    run_c3reg("synth phantom --out " + tmp + " --seed 7 --length 130");
     std::filesystem::rename(tmp, root + "/phantom.obj");
   }
   run_c3reg("synth sequence --mesh " + root + "/phantom.obj --trajectory moderate --frames 30 --scale 0.25 --seed 7 --out " +

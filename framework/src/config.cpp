@@ -71,6 +71,22 @@ void Config::apply_override(const std::string& assignment) {
   std::vector<YAML::Node> chain{root_};
   for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
     YAML::Node parent = chain.back();
+    if (parent.IsSequence()) {
+      // A list of stages is addressed 1-based, as errors name it: --set optimizer.2.population=24.
+      char* end = nullptr;
+      long index = std::strtol(parts[i].c_str(), &end, 10);
+      if (*end != '\0' || index < 1 || index > static_cast<long>(parent.size()))
+        fail("--set " + assignment + ": '" + parts[i] + "' is not a stage number from 1 to " + std::to_string(parent.size()));
+      YAML::Node element = parent[static_cast<std::size_t>(index - 1)];
+      if (element.IsScalar()) {
+        YAML::Node promoted(YAML::NodeType::Map);
+        promoted["plugin"] = element.Scalar();
+        parent[static_cast<std::size_t>(index - 1)] = promoted;
+        element = parent[static_cast<std::size_t>(index - 1)];
+      }
+      chain.push_back(element);
+      continue;
+    }
     YAML::Node child = parent[parts[i]];
     if (child.IsScalar()) {
       // `loss: edge_ncc` then `--set loss.sigma=2`: promote the name to {plugin: name}.
@@ -141,8 +157,8 @@ Params resolve_params(const Config& config, const std::string& section_path, con
   return params;
 }
 
-std::string component_name(const Config& config, const std::string& section_path, const std::string& fallback) {
-  YAML::Node node = config.root()[section_path];
+std::string component_name(const Config& config, const std::string& section_path, const YAML::Node& node,
+                           const std::string& fallback) {
   if (!node.IsDefined() || node.IsNull()) {
     if (fallback.empty()) fail(config.path() + ": section '" + section_path + "' is required (its plugin: name)");
     return fallback;
@@ -157,9 +173,9 @@ std::string component_name(const Config& config, const std::string& section_path
 }
 
 Params resolve_component(const Config& config, const Registry& registry, ComponentKind kind,
-                         const std::string& section_path, const std::string& fallback, std::string* name) {
-  *name = component_name(config, section_path, fallback);
-  const YAML::Node node = config.root()[section_path];
+                         const std::string& section_path, const YAML::Node& node, const std::string& fallback,
+                         std::string* name) {
+  *name = component_name(config, section_path, node, fallback);
   const ComponentInfo* info = registry.find(kind, *name);
   if (!info) {
     try {

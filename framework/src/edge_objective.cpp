@@ -66,12 +66,17 @@ std::vector<double> EdgeObjective::evaluate(const std::vector<Eigen::VectorXd>& 
   for (std::size_t i = 0; i < xs.size(); ++i) T_model_world[i] = model_transform(xs[i]).inverse();
   std::vector<double> costs(xs.size() * K, 0.0);
   const long pairs = static_cast<long>(xs.size() * K);
-  // One (candidate, keyframe) pair per task: with K = 5 and 100 candidates that is 500 even-sized tasks, which
-  // keeps both cores busy without nested parallelism inside the renderer.
+  if (pairs >= 2L * threads_) {
+    // One (candidate, keyframe) pair per task: with K = 5 and 100 candidates that is 500 even-sized tasks, which
+    // keeps every core busy; the renderer then runs serially inside each task (no nested parallelism).
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads_)
-  for (long p = 0; p < pairs; ++p) {
-    Workspace& ws = workspaces_[omp_get_thread_num()];
-    costs[p] = keyframe_cost(T_model_world[p / K], static_cast<std::size_t>(p % K), &ws);
+    for (long p = 0; p < pairs; ++p) {
+      Workspace& ws = workspaces_[omp_get_thread_num()];
+      costs[p] = keyframe_cost(T_model_world[p / K], static_cast<std::size_t>(p % K), &ws);
+    }
+  } else {
+    // Too few pairs to share out (one candidate, few keyframes): let the renderer parallelize over the image.
+    for (long p = 0; p < pairs; ++p) costs[p] = keyframe_cost(T_model_world[p / K], static_cast<std::size_t>(p % K), &workspaces_[0]);
   }
   std::vector<double> out(xs.size());
   for (std::size_t i = 0; i < xs.size(); ++i) {

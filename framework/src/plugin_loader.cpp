@@ -131,6 +131,9 @@ void load_plugins(Registry* registry, const std::vector<std::string>& extra_dirs
       std::string key = realpath(lib.c_str(), real) ? std::string(real) : lib;
       if (std::find(seen.begin(), seen.end(), key) != seen.end()) continue;
       seen.push_back(key);
+      // A registry that already holds this library (an earlier call) keeps it; loading again would duplicate it.
+      const auto loaded = registry->loaded_libraries();
+      if (std::find(loaded.begin(), loaded.end(), lib) != loaded.end()) continue;
       try {
         load_plugin_library(registry, lib);
       } catch (const Error& e) {

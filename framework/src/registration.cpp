@@ -31,6 +31,7 @@ double seconds_since(Clock::time_point t0) { return std::chrono::duration<double
 
 struct StageRecord {
   double scale = 1;
+  std::string optimizer;
   OptimizerResult result;
   double wall_time_s = 0;
   TransformParams half_range;
@@ -154,7 +155,7 @@ Eigen::Isometry3d run_registration(const RunConfig& run, const Registry& registr
   log << "c3reg register: " << keyframes.size() << " keyframes of " << num_frames << " frames, mesh "
       << mesh.triangle_count() << " triangles (loaded and BVH built in " << fmt(seconds_since(t_mesh), 3) << " s), "
       << W << "x" << H << " camera '" << run.camera.name << "', loss '" << run.loss.name << "', optimizer '"
-      << run.optimizer.name << "'\n";
+      << run.optimizer_stages.front().name << (run.optimizer_is_list ? "' (first stage)\n" : "'\n");
 
   const Eigen::Isometry3d T_initial = transform_from_params(seq.initial_transform);
   Eigen::Isometry3d T_current = T_initial;
@@ -177,7 +178,8 @@ Eigen::Isometry3d run_registration(const RunConfig& run, const Registry& registr
     auto objective = std::make_unique<EdgeObjective>(*renderer, *loss, *stage_camera, scaled_mask(mask, *stage_camera),
                                                      edges, T_world_camera, depth_s, T_current, half_range, run.threads);
     if (stage == 0) loss_initial = objective->evaluate_transform(T_initial);
-    auto optimizer = registry.create<Optimizer>(run.optimizer.name, run.optimizer.params);
+    const ComponentChoice& stage_optimizer = run.optimizer_stages[stage];
+    auto optimizer = registry.create<Optimizer>(stage_optimizer.name, stage_optimizer.params);
     const auto t_stage = Clock::now();
     const EdgeObjective& obj = *objective;
     BatchObjective batch = [&obj](const std::vector<Eigen::VectorXd>& xs) { return obj.evaluate(xs); };
@@ -192,6 +194,7 @@ Eigen::Isometry3d run_registration(const RunConfig& run, const Registry& registr
     };
     StageRecord record;
     record.scale = scale;
+    record.optimizer = stage_optimizer.name;
     record.half_range = half_range;
     record.result = optimizer->minimize(batch, Eigen::VectorXd::Zero(6), on_generation);
     record.wall_time_s = seconds_since(t_stage);
@@ -227,6 +230,7 @@ Eigen::Isometry3d run_registration(const RunConfig& run, const Registry& registr
   for (const auto& s : stages) {
     YAML::Node n;
     n["scale"] = s.scale;
+    n["optimizer"] = s.optimizer;
     n["rotation_bound_rad"] = s.half_range[0];
     n["translation_bound_mm"] = s.half_range[3];
     n["generations"] = s.result.generations;

@@ -171,20 +171,29 @@ RunConfig resolve_run_config(Config config, const Registry& registry) {
       fail(config.where("registration.scales", config.root()["registration"]["scales"]) +
            ": registration.scales: each scale must be in (0, 1], got " + std::to_string(sc));
 
-  auto component = [&](ComponentKind kind, const std::string& section_name, const std::string& fallback,
-                       ComponentChoice* choice) {
-    // The run's seed reaches every component that declares one, unless its section sets its own.
-    YAML::Node node = config.root()[section_name];
-    choice->params = resolve_component(config, registry, kind, section_name, fallback, &choice->name);
+  auto component = [&](ComponentKind kind, const std::string& section_path, const YAML::Node& node,
+                       const std::string& fallback, ComponentChoice* choice) {
+    choice->params = resolve_component(config, registry, kind, section_path, node, fallback, &choice->name);
     choice->info = registry.find(kind, choice->name);
+    // The run's seed reaches every component that declares one, unless its section sets its own.
     bool own_seed = node.IsMap() && node["seed"];
     if (choice->params.has("seed") && !own_seed) choice->params.set("seed", std::to_string(run.seed));
   };
-  component(ComponentKind::Camera, "camera", "omni", &run.camera);
-  component(ComponentKind::Renderer, "renderer", "embree", &run.renderer);
-  component(ComponentKind::DepthEstimator, "depth_estimator", "files", &run.depth_estimator);
-  component(ComponentKind::Loss, "loss", "edge_product", &run.loss);
-  component(ComponentKind::Optimizer, "optimizer", "cmaes", &run.optimizer);
+  component(ComponentKind::Camera, "camera", config.root()["camera"], "omni", &run.camera);
+  component(ComponentKind::Renderer, "renderer", config.root()["renderer"], "embree", &run.renderer);
+  component(ComponentKind::DepthEstimator, "depth_estimator", config.root()["depth_estimator"], "files",
+            &run.depth_estimator);
+  component(ComponentKind::Loss, "loss", config.root()["loss"], "edge_product", &run.loss);
+  const YAML::Node optimizer = config.root()["optimizer"];
+  const std::size_t n_stages = run.registration.scales.size();
+  run.optimizer_is_list = optimizer.IsSequence();
+  if (run.optimizer_is_list && optimizer.size() != n_stages)
+    fail(config.where("optimizer", optimizer) + ": 'optimizer' lists " + std::to_string(optimizer.size()) +
+         " stages but registration.scales has " + std::to_string(n_stages) + "; give one optimizer per scale, or one for all");
+  run.optimizer_stages.resize(n_stages);
+  for (std::size_t i = 0; i < n_stages; ++i)
+    component(ComponentKind::Optimizer, run.optimizer_is_list ? "optimizer." + std::to_string(i + 1) : "optimizer",
+              run.optimizer_is_list ? optimizer[i] : optimizer, "cmaes", &run.optimizer_stages[i]);
   run.config = std::move(config);
   return run;
 }
@@ -196,16 +205,20 @@ YAML::Node resolved_config_yaml(const RunConfig& run) {
   if (!run.plugin_paths.empty()) out["plugin_paths"] = run.plugin_paths;
   for (const auto& s : framework_sections())
     out[s.name] = params_to_yaml(resolve_params(run.config, s.name, run.config.root()[s.name], s.params), s.params);
-  auto component = [&](const char* name, const ComponentChoice& c) {
+  auto component = [](const ComponentChoice& c) {
     YAML::Node node = params_to_yaml(c.params, c.info->params);
     node["plugin"] = c.name;
-    out[name] = node;
+    return node;
   };
-  component("camera", run.camera);
-  component("renderer", run.renderer);
-  component("depth_estimator", run.depth_estimator);
-  component("loss", run.loss);
-  component("optimizer", run.optimizer);
+  out["camera"] = component(run.camera);
+  out["renderer"] = component(run.renderer);
+  out["depth_estimator"] = component(run.depth_estimator);
+  out["loss"] = component(run.loss);
+  if (run.optimizer_is_list) {
+    for (const auto& stage : run.optimizer_stages) out["optimizer"].push_back(component(stage));
+  } else {
+    out["optimizer"] = component(run.optimizer_stages.front());
+  }
   return out;
 }
 

@@ -44,11 +44,14 @@ Params resolve_params(const Config& config, const std::string& section_path, con
                       const std::vector<ParamSpec>& specs, const std::vector<std::string>& reserved = {});
 
 // A component section is either a name (`loss: edge_product`) or a mapping with `plugin:` and the component's
-// parameters. Returns the plugin name (Error if missing, naming the file and line), or `fallback` if absent.
-std::string component_name(const Config& config, const std::string& section_path, const std::string& fallback);
+// parameters. `node` is the section (config.root()[section_path], or one element of a list of stages). Returns the
+// plugin name (Error if missing, naming the file and line), or `fallback` if the section is absent.
+std::string component_name(const Config& config, const std::string& section_path, const YAML::Node& node,
+                           const std::string& fallback);
 // Looks the component up in the registry (unknown: Error with the nearest name) and validates its parameters.
 Params resolve_component(const Config& config, const Registry& registry, ComponentKind kind,
-                         const std::string& section_path, const std::string& fallback, std::string* name);
+                         const std::string& section_path, const YAML::Node& node, const std::string& fallback,
+                         std::string* name);
 
 // YAML text of params as a mapping (for the resolved config written beside every result).
 YAML::Node params_to_yaml(const Params& params, const std::vector<ParamSpec>& specs);

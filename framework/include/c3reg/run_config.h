@@ -37,7 +37,7 @@ struct KeyframeSettings {
 struct RegistrationSettings {
   double rotation_bound_rad = 0.1;    // ± about T_initial, per Euler angle (the paper)
   double translation_bound_mm = 7.5;  // ± about T_initial, per axis (the paper)
-  std::vector<double> scales;         // coarse-to-fine image scales, one optimizer run each
+  std::vector<double> scales;         // coarse-to-fine image scales, one optimizer stage each
   double stage_shrink = 0.25;         // bounds of each later stage = previous stage's × this, about its result
   bool write_overlays = true;
 };
@@ -54,7 +54,11 @@ struct RunConfig {
   KeyframeSettings keyframes;
   EdgeSettings edges;
   RegistrationSettings registration;
-  ComponentChoice camera, renderer, depth_estimator, loss, optimizer;
+  ComponentChoice camera, renderer, depth_estimator, loss;
+  // One optimizer per stage of registration.scales: `optimizer:` is one component (every stage) or a list with one
+  // entry per scale, so "global, then local" (e.g. CMA-ES with 100 samples, then a smaller or local search) is config.
+  std::vector<ComponentChoice> optimizer_stages;
+  bool optimizer_is_list = false;
   long seed = 1;
   int threads = 0;
   std::vector<std::string> plugin_paths;
