@@ -23,7 +23,7 @@ TEST_CASE("a small registration reduces the error against the hidden ground trut
   c3reg_test::TempDir out("e2e");
   auto reg = c3reg_test::run_c3reg("register " + seq + "/config.yaml --quiet --out " + out / "result" +
                                    " --set keyframes.K=3 --set optimizer.1.population=24 --set optimizer.1.max_generations=40"
-                                   " --set registration.scales=[0.5,1]");
+                                   " --set registration.scales=[0.25,0.5,1]");
   INFO(reg.output);
   REQUIRE(reg.exit_code == 0);
   auto eval = c3reg_test::run_c3reg("evaluate " + out / "result/result.yaml --gt " + seq + "/gt.yaml --initial");

@@ -56,7 +56,6 @@ double EdgeObjective::keyframe_cost(const Eigen::Isometry3d& T_model_world, std:
   const ObjectiveKeyframe& kf = keyframes_[k];
   renderer_.render(rays_, T_model_world * kf.T_world_camera, kRenderDepth, &ws->render);
   compute_edge_features(ws->render.depth_mm, valid_, edges_, needs_, &ws->features);
-  ws->features.depth_mm = ws->render.depth_mm;
   return loss_.cost(ws->features, kf.target);
 }
 

@@ -177,7 +177,6 @@ Eigen::Isometry3d run_registration(const RunConfig& run, const Registry& registr
     for (const auto& d : target_depth) depth_s.push_back(scaled_depth(d, *stage_camera));
     auto objective = std::make_unique<EdgeObjective>(*renderer, *loss, *stage_camera, scaled_mask(mask, *stage_camera),
                                                      edges, T_world_camera, depth_s, T_current, half_range, run.threads);
-    if (stage == 0) loss_initial = objective->evaluate_transform(T_initial);
     const ComponentChoice& stage_optimizer = run.optimizer_stages[stage];
     auto optimizer = registry.create<Optimizer>(stage_optimizer.name, stage_optimizer.params);
     const auto t_stage = Clock::now();
@@ -202,15 +201,17 @@ Eigen::Isometry3d run_registration(const RunConfig& run, const Registry& registr
     double centre_value = objective->evaluate({Eigen::VectorXd::Zero(6)})[0];
     if (record.result.best_x.size() == 6 && record.result.best_value <= centre_value)
       T_current = objective->model_transform(record.result.best_x);
-    loss_final = std::min(record.result.best_value, centre_value);
     log << "stage " << stage + 1 << " done: " << stop_reason_name(record.result.stop_reason) << " ("
         << record.result.message << "), " << record.result.evaluations << " evaluations, "
-        << fmt(record.wall_time_s, 3) << " s, loss " << fmt(loss_final, 8) << "\n";
+        << fmt(record.wall_time_s, 3) << " s, loss " << fmt(std::min(record.result.best_value, centre_value), 8) << "\n";
     stages.push_back(record);
     half_range *= run.registration.stage_shrink;
     last_objective = std::move(objective);
     last_camera = stage_camera;
   }
+  // Both losses at the finest stage's scale, so they can be compared (each stage's loss is at its own scale).
+  loss_initial = last_objective->evaluate_transform(T_initial);
+  loss_final = last_objective->evaluate_transform(T_current);
   const double wall_time_s = seconds_since(t_start);
 
   // result.yaml: the transform, how it was found, and everything needed to reproduce it.
@@ -223,6 +224,7 @@ Eigen::Isometry3d run_registration(const RunConfig& run, const Registry& registr
   result["config_file"] = run.config.path();
   result["final_transform"] = transform_yaml(T_current);
   result["initial_transform"] = transform_yaml(T_initial);
+  result["loss_scale"] = stages.back().scale;
   result["loss_initial"] = loss_initial;
   result["loss_final"] = loss_final;
   long evaluations = 0;

@@ -128,6 +128,7 @@ cv::Mat distortion_field(int w, int h, double amplitude, Draw& d) {
 
 std::string yaml_text(const YAML::Node& node) {
   YAML::Emitter e;
+  e.SetDoublePrecision(15);  // 0.1 reads as 0.1, not 0.10000000000000001; 15 digits keep poses exact to 1e-12 mm
   e << node;
   return std::string(e.c_str()) + "\n";
 }
@@ -136,6 +137,22 @@ YAML::Node flow(const std::vector<double>& v) {
   YAML::Node n = YAML::Node(v);
   n.SetStyle(YAML::EmitterStyle::Flow);
   return n;
+}
+
+// A given centreline may run past the mesh's open ends (the GCA colon's does, by about 130 mm): a camera there
+// would be outside the surface. Keeps the run of points that have mesh within 1.3 times the median wall distance.
+std::vector<Eigen::Vector3d> trim_to_mesh(const std::vector<Eigen::Vector3d>& line, const Mesh& mesh) {
+  std::vector<double> nearest(line.size(), 1e300);
+  for (std::size_t i = 0; i < line.size(); ++i)
+    for (const auto& v : mesh.vertices_mm) nearest[i] = std::min(nearest[i], (v.cast<double>() - line[i]).squaredNorm());
+  std::vector<double> sorted = nearest;
+  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+  const double limit = 1.69 * sorted[sorted.size() / 2];  // (1.3 × median distance)²
+  std::size_t first = 0, last = line.size();
+  while (first < last && nearest[first] > limit) ++first;
+  while (last > first && nearest[last - 1] > limit) --last;
+  if (last - first < 2) fail("synth sequence: the centreline does not run inside the mesh");
+  return std::vector<Eigen::Vector3d>(line.begin() + static_cast<long>(first), line.begin() + static_cast<long>(last));
 }
 
 }  // namespace
@@ -158,13 +175,14 @@ void synthesize_sequence(const SequenceSynthSettings& s, const Registry& registr
   Mesh mesh = load_obj(s.mesh_path);
   std::vector<Eigen::Vector3d> centerline =
       s.centerline_path.empty() ? estimate_centerline(mesh, 1.0) : resample_polyline(read_centerline(s.centerline_path), 1.0);
+  centerline = trim_to_mesh(centerline, mesh);
   std::vector<double> radius = estimate_lumen_radius(mesh, centerline);
   const double length = polyline_length(centerline);
   const double duration = (s.frames - 1) / s.frame_rate_hz;
   const double travel = duration * s.speed_mm_s;
   // Keep the camera off the open ends, and keep lumen ahead of it: looking out of an open end shows one circle
   // and no folds, which no real colonoscopy frame looks like.
-  const double margin = 12, view_ahead = 90;
+  const double margin = 25, view_ahead = 90;
   if (length < travel + margin + view_ahead)
     fail(s.mesh_path + ": the lumen is " + std::to_string(std::lround(length)) + " mm long, too short for " +
          std::to_string(s.frames) + " frames at " + std::to_string(s.speed_mm_s) + " mm/s (needs " +
@@ -288,22 +306,23 @@ void synthesize_sequence(const SequenceSynthSettings& s, const Registry& registr
   depth_est["folder"] = "depth";
   config["depth_estimator"] = depth_est;
   config["loss"] = "edge_product";
-  // Coarse to fine: the paper's CMA-ES (100 samples, σ 0.1) over the full bounds at 1/8 scale, then a smaller
-  // population over bounds shrunk to a quarter about that result at 1/4 scale, where each sample costs 4× more.
+  // Coarse to fine: the paper's CMA-ES (100 samples, σ 0.1) over the full bounds at 1/8 scale; then smaller
+  // populations over bounds shrunk to a quarter about the last result at 1/4 and 1/2 scale, where each sample
+  // costs 4× and 16× more. On this machine it halved the rotation error of the two-stage schedule.
   YAML::Node registration;
-  registration["scales"] = flow({0.125, 0.25});
+  registration["scales"] = flow({0.125, 0.25, 0.5});
   config["registration"] = registration;
-  YAML::Node coarse, fine;
-  coarse["plugin"] = "cmaes";
-  coarse["population"] = 100;
-  coarse["sigma0"] = 0.1;
-  coarse["tol_sigma"] = 0.01;
-  fine["plugin"] = "cmaes";
-  fine["population"] = 24;
-  fine["sigma0"] = 0.3;
-  fine["tol_sigma"] = 0.002;
-  config["optimizer"].push_back(coarse);
-  config["optimizer"].push_back(fine);
+  auto stage = [](int population, double sigma0, double tol_sigma) {
+    YAML::Node n;
+    n["plugin"] = "cmaes";
+    n["population"] = population;
+    n["sigma0"] = sigma0;
+    n["tol_sigma"] = tol_sigma;
+    return n;
+  };
+  config["optimizer"].push_back(stage(100, 0.1, 0.01));
+  config["optimizer"].push_back(stage(24, 0.3, 0.005));
+  config["optimizer"].push_back(stage(12, 0.3, 0.005));
   config["seed"] = static_cast<long>(s.seed);
   std::ostringstream header;
   header << "# Synthetic sequence made by c3reg " << C3REG_VERSION << " (" << C3REG_GIT_COMMIT << "): seed " << s.seed
