@@ -3,7 +3,7 @@ BUILD ?= build
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
 
-.PHONY: deps build test demo sanitize bench clean
+.PHONY: deps build test demo sanitize bench accuracy clean
 
 deps:
 	./scripts/install-deps.sh
@@ -29,3 +29,6 @@ bench: build
 
 clean:
 	rm -rf $(BUILD) build-asan demo-out
+
+accuracy: build
+	./benchmarks/accuracy.sh $(BUILD)

@@ -1,14 +1,15 @@
 # The framework core (libc3reg_core.so: interfaces, config, registry, pipeline) and the c3reg program.
 file(GLOB C3REG_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/src/synth/*.cpp)
 
-execute_process(COMMAND git rev-parse --short HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-                OUTPUT_VARIABLE C3REG_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT C3REG_GIT_COMMIT)
-  set(C3REG_GIT_COMMIT "unknown")
-endif()
-configure_file(${CMAKE_CURRENT_SOURCE_DIR}/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/c3reg/version.h @ONLY)
+add_custom_target(c3reg_version
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DVERSION=${PROJECT_VERSION}
+          -DINPUT=${CMAKE_CURRENT_SOURCE_DIR}/version.h.in -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/generated/c3reg/version.h
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/version.cmake
+  BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/generated/c3reg/version.h
+  COMMENT "Recording the git commit in version.h")
 
 add_library(c3reg_core SHARED ${C3REG_CORE_SOURCES})
+add_dependencies(c3reg_core c3reg_version)
 target_include_directories(c3reg_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>

@@ -114,3 +114,17 @@ TEST_CASE("nearest_name suggests only plausible typos") {
   CHECK(c3reg::nearest_name("sigam0", {"sigma0", "population"}) == "sigma0");
   CHECK(c3reg::nearest_name("zzzzzz", {"sigma0", "population"}).empty());
 }
+
+TEST_CASE("the shipped configs validate: the registration template and the camera block") {
+  c3reg::Registry registry;
+  c3reg::load_plugins(&registry, {});
+  const std::string dir = std::string(C3REG_SOURCE_DIR) + "/configs";
+  c3reg::RunConfig run = c3reg::resolve_run_config(Config::load(dir + "/templates/register.yaml", {}), registry);
+  CHECK(run.optimizer_stages.size() == 3);
+  CHECK(run.camera.params.get_int("width_px") == 1350);
+  Config camera = Config::load(dir + "/cameras/olympus_cf_hq190l.yaml", {});
+  YAML::Node wrapped(YAML::NodeType::Map);
+  wrapped["camera"] = camera.root();
+  Config as_section = Config::from_string(YAML::Dump(wrapped), "olympus_cf_hq190l.yaml");
+  CHECK(c3reg::resolve_run_config(as_section, registry).camera.params.get_double("a3") == Approx(6.25674244578925e-7));
+}

@@ -31,14 +31,8 @@ TEST_CASE("every registered component conforms: documented, defaults valid, can 
     for (const auto* info : registry.list(kind)) {
       INFO(c3reg::kind_name(kind) << " " << info->name);
       CHECK_FALSE(info->doc.empty());
-      c3reg::Params params;
-      for (const auto& spec : info->params) {
-        CHECK_FALSE(spec.doc.empty());
-        std::string canonical, why;
-        REQUIRE(c3reg::parse_param_value(spec, spec.default_value, &canonical, &why));
-        params.set(spec.name, canonical);
-      }
-      CHECK(info->create(params) != nullptr);
+      for (const auto& spec : info->params) CHECK_FALSE(spec.doc.empty());
+      CHECK(info->create(c3reg::default_params(*info)) != nullptr);  // throws if a default does not validate
     }
   }
 }

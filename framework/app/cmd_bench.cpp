@@ -20,15 +20,6 @@ double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v[v.size() / 2];
 }
-c3reg::Params defaults(const c3reg::ComponentInfo& info) {
-  c3reg::Params p;
-  for (const auto& spec : info.params) {
-    std::string canonical, why;
-    c3reg::parse_param_value(spec, spec.default_value, &canonical, &why);
-    p.set(spec.name, canonical);
-  }
-  return p;
-}
 }  // namespace
 
 void add_bench_commands(CLI::App& app, Action* action) {
@@ -53,10 +44,10 @@ void add_bench_commands(CLI::App& app, Action* action) {
       using Clock = std::chrono::steady_clock;
       c3reg::Registry& registry = loaded_registry(a->plugin_paths);
       std::shared_ptr<const c3reg::CameraModel> full(
-          registry.create<c3reg::CameraModel>("omni", defaults(registry.require(c3reg::ComponentKind::Camera, "omni"))));
+          registry.create<c3reg::CameraModel>("omni", c3reg::default_params(registry.require(c3reg::ComponentKind::Camera, "omni"))));
       auto camera = a->scale == 1 ? full : std::make_shared<c3reg::ScaledCamera>(full, a->scale);
-      auto renderer = registry.create<c3reg::Renderer>("embree", defaults(registry.require(c3reg::ComponentKind::Renderer, "embree")));
-      auto loss = registry.create<c3reg::Loss>(a->loss, defaults(registry.require(c3reg::ComponentKind::Loss, a->loss)));
+      auto renderer = registry.create<c3reg::Renderer>("embree", c3reg::default_params(registry.require(c3reg::ComponentKind::Renderer, "embree")));
+      auto loss = registry.create<c3reg::Loss>(a->loss, c3reg::default_params(registry.require(c3reg::ComponentKind::Loss, a->loss)));
       c3reg::Mesh mesh = c3reg::load_obj(a->mesh);
       auto t_build = Clock::now();
       renderer->set_mesh(mesh);

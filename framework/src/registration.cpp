@@ -165,7 +165,6 @@ Eigen::Isometry3d run_registration(const RunConfig& run, const Registry& registr
   std::vector<StageRecord> stages;
   std::vector<GenerationRow> rows;
   std::unique_ptr<EdgeObjective> last_objective;
-  std::shared_ptr<const CameraModel> last_camera;
   double loss_initial = 0, loss_final = 0;
   const std::size_t n_stages = run.registration.scales.size();
   for (std::size_t stage = 0; stage < n_stages; ++stage) {
@@ -207,7 +206,6 @@ Eigen::Isometry3d run_registration(const RunConfig& run, const Registry& registr
     stages.push_back(record);
     half_range *= run.registration.stage_shrink;
     last_objective = std::move(objective);
-    last_camera = stage_camera;
   }
   // Both losses at the finest stage's scale, so they can be compared (each stage's loss is at its own scale).
   loss_initial = last_objective->evaluate_transform(T_initial);
@@ -261,6 +259,7 @@ Eigen::Isometry3d run_registration(const RunConfig& run, const Registry& registr
   result_file.commit();
 
   std::ostringstream csv;
+  // d_*: the best point so far relative to its stage's centre (the previous stage's result).
   csv << "stage,generation,evaluations,best_loss,mean_loss,sigma,d_alpha_rad,d_beta_rad,d_gamma_rad,d_tx_mm,d_ty_mm,d_tz_mm\n";
   csv << std::setprecision(10);
   for (const auto& r : rows) {

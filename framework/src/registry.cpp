@@ -1,4 +1,6 @@
 // The component registry: factories by (kind, name), filled by the plugin libraries as they load.
+#include <yaml-cpp/yaml.h>
+
 #include <algorithm>
 
 #include "c3reg/error.h"
@@ -46,6 +48,20 @@ const ComponentInfo& Registry::require(ComponentKind kind, const std::string& na
   for (std::size_t i = 0; i < known.size(); ++i) message += (i ? ", " : "") + known[i];
   message += known.empty() ? "none; no plugin folder held a library of this kind)" : ")";
   fail(message);
+}
+
+Params default_params(const ComponentInfo& info) { return default_params(info, YAML::Node()); }
+
+Params default_params(const ComponentInfo& info, const YAML::Node& values) {
+  Params p;
+  for (const auto& spec : info.params) {
+    const bool given = values.IsMap() && values[spec.name];
+    std::string text = given ? values[spec.name].as<std::string>() : spec.default_value, canonical, why;
+    if (!parse_param_value(spec, text, &canonical, &why))
+      fail(std::string(kind_name(info.kind)) + " '" + info.name + "': " + spec.name + ": " + why);
+    p.set(spec.name, canonical);
+  }
+  return p;
 }
 
 }  // namespace c3reg

@@ -18,6 +18,10 @@
 #include "c3reg/component.h"
 #include "c3reg/params.h"
 
+namespace YAML {
+class Node;
+}
+
 // Bump when any public interface, struct layout or registry type changes.
 #define C3REG_PLUGIN_ABI_VERSION 1u
 // Bump when something is added compatibly; a plugin may be built against an older API than the loader's.
@@ -88,6 +92,11 @@ class Registry {
   std::string current_library_;
   std::vector<std::string> libraries_;
 };
+
+// The component's declared defaults, with `values` (a YAML mapping, may be null) taking precedence: for programs
+// that make a component without a config file (synth, bench). Error naming the key if a value does not parse.
+Params default_params(const ComponentInfo& info);
+Params default_params(const ComponentInfo& info, const YAML::Node& values);
 
 // Loads every lib*.so in the folders, in order: the build tree's plugin folder, then `extra_dirs` (the config's
 // plugin_paths), then each folder of $C3REG_PLUGIN_PATH (colon-separated). A folder that does not exist is skipped;

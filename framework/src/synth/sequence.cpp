@@ -68,17 +68,6 @@ YAML::Node scaled_omni_camera(const ComponentInfo& omni, double s) {
   return cam;
 }
 
-Params params_of(const ComponentInfo& info, const YAML::Node& values) {
-  Params p;
-  for (const auto& spec : info.params) {
-    std::string text = values && values[spec.name] ? values[spec.name].as<std::string>() : spec.default_value;
-    std::string canonical, why;
-    if (!parse_param_value(spec, text, &canonical, &why)) fail("internal error: " + spec.name + ": " + why);
-    p.set(spec.name, canonical);
-  }
-  return p;
-}
-
 // Olympus frames are black outside a rounded octagon; the mask is that shape, as the scope's would be.
 cv::Mat scope_mask(int w, int h) {
   cv::Mat mask(h, w, CV_8U, cv::Scalar(255));
@@ -225,9 +214,9 @@ void synthesize_sequence(const SequenceSynthSettings& s, const Registry& registr
 
   const ComponentInfo& omni = registry.require(ComponentKind::Camera, "omni");
   YAML::Node camera_yaml = scaled_omni_camera(omni, s.image_scale);
-  auto camera = registry.create<CameraModel>("omni", params_of(omni, camera_yaml));
+  auto camera = registry.create<CameraModel>("omni", default_params(omni, camera_yaml));
   const ComponentInfo& embree = registry.require(ComponentKind::Renderer, "embree");
-  auto renderer = registry.create<Renderer>("embree", params_of(embree, YAML::Node()));
+  auto renderer = registry.create<Renderer>("embree", default_params(embree));
   renderer->set_mesh(mesh);
   const int w = camera->width_px(), h = camera->height_px();
   cv::Mat mask = scope_mask(w, h);
