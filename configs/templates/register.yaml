@@ -21,7 +21,7 @@ keyframes:
   interval: 0                  # δ in frames; 0 = num_frames / K
   first: -1                    # -1 = δ / 2
 edges:
-  sigma_px: 6.0                # Gaussian blur of the binary Canny edges, px at full resolution (scaled per stage)
+  sigma_px: 3.0                # Gaussian blur of the binary Canny edges, in each stage's own pixels
   canny_low: 0.04              # thresholds on the per-pixel derivative of log depth
   canny_high: 0.10
   aperture: 3

@@ -63,7 +63,7 @@ void add_bench_commands(CLI::App& app, Action* action) {
       c3reg::RenderResult target_render;
       renderer->render(rays, pose, c3reg::kRenderDepth, &target_render);
       c3reg::EdgeSettings edges;
-      edges.sigma_px = 6.0 * a->scale;
+      edges.sigma_px = 3.0;  // the registration default, in the image's own pixels
       c3reg::TransformParams half;
       half << 0.1, 0.1, 0.1, 7.5, 7.5, 7.5;
       c3reg::EdgeObjective objective(*renderer, *loss, *camera, cv::Mat(), edges, {pose}, {target_render.depth_mm},

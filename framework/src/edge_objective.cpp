@@ -40,15 +40,20 @@ EdgeObjective::EdgeObjective(const Renderer& renderer, const Loss& loss, const C
     keyframes_.push_back(std::move(kf));
   }
   workspaces_.resize(threads_);
+  pivot_model_mm_.setZero();
+  for (const auto& B : T_world_camera) pivot_model_mm_ += (T_center_.inverse() * B).translation();
+  pivot_model_mm_ /= static_cast<double>(T_world_camera.size());
 }
 
 Eigen::Isometry3d EdgeObjective::model_transform(const Eigen::VectorXd& x_unit) const {
   TransformParams delta = x_unit.head<6>().cwiseProduct(half_range_);
-  return T_center_ * transform_from_params(delta);
+  const Eigen::Translation3d to_pivot(pivot_model_mm_);
+  return T_center_ * to_pivot * transform_from_params(delta) * to_pivot.inverse();
 }
 
 Eigen::VectorXd EdgeObjective::unit_point(const Eigen::Isometry3d& T_world_model) const {
-  TransformParams delta = params_from_transform(T_center_.inverse() * T_world_model);
+  const Eigen::Translation3d to_pivot(pivot_model_mm_);
+  TransformParams delta = params_from_transform(to_pivot.inverse() * T_center_.inverse() * T_world_model * to_pivot);
   return delta.cwiseQuotient(half_range_);
 }
 

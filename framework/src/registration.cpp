@@ -170,8 +170,9 @@ Eigen::Isometry3d run_registration(const RunConfig& run, const Registry& registr
   for (std::size_t stage = 0; stage < n_stages; ++stage) {
     const double scale = run.registration.scales[stage];
     auto stage_camera = scale == 1.0 ? camera : std::make_shared<ScaledCamera>(camera, scale);
-    EdgeSettings edges = run.edges;
-    edges.sigma_px = run.edges.sigma_px * scale;
+    // sigma_px is in the stage's own pixels: the blur, and with it the capture range, is widest in full-resolution
+    // terms at the coarsest stage, where the misalignment is largest (a Gaussian pyramid's habit).
+    const EdgeSettings& edges = run.edges;
     std::vector<cv::Mat> depth_s;
     for (const auto& d : target_depth) depth_s.push_back(scaled_depth(d, *stage_camera));
     auto objective = std::make_unique<EdgeObjective>(*renderer, *loss, *stage_camera, scaled_mask(mask, *stage_camera),

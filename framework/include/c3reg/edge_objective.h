@@ -1,6 +1,10 @@
 // The registration objective of the paper (eq. 7): for a candidate model transform, render depth at every keyframe
 // pose, take its blurred Canny edges, and average the loss against the keyframes' target features. The optimizer's
 // unit box [-1, 1]^6 maps linearly to ± bounds about a centre transform (the paper's scaling of θ and t).
+//
+// The rotation of a candidate turns the model about the keyframe cameras' mean position, not about the model's
+// origin: a CT mesh's origin can lie hundreds of mm from the colon, and a rotation about it would move the scene
+// in front of the camera by more than the translation bounds, coupling the six parameters.
 #pragma once
 
 #include <Eigen/Geometry>
@@ -62,6 +66,7 @@ class EdgeObjective {
   std::vector<ObjectiveKeyframe> keyframes_;
   Eigen::Isometry3d T_center_;
   TransformParams half_range_;
+  Eigen::Vector3d pivot_model_mm_;  // mean keyframe camera position in the model frame at T_center
   int threads_;
   mutable std::vector<Workspace> workspaces_;  // one per thread
 };
