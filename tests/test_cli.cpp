@@ -105,3 +105,19 @@ TEST_CASE("a malformed mesh is refused with its line; an unknown key with its su
   CHECK_THAT(k.output, Contains("did you mean 'population'"));
   CHECK_FALSE(b.result_left());
 }
+
+TEST_CASE("an interrupted registration leaves no partial result folder") {
+  const std::string seq = c3reg_test::small_sequence_dir();
+  c3reg_test::TempDir out("interrupted");
+  // Runs long enough to be interrupted mid-optimization, then gets SIGTERM as a cluster scheduler would send it.
+  const std::string cmd = std::string(C3REG_BINARY_DIR) + "/bin/c3reg register " + seq + "/config.yaml --quiet --out " +
+                          out / "result" + " --set optimizer.1.max_generations=100000 --set optimizer.1.tol_sigma=1e-12" +
+                          " > /dev/null 2>&1 & pid=$!; sleep 3; kill -TERM $pid; wait $pid; echo $?";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  REQUIRE(pipe);
+  char buf[64] = {0};
+  REQUIRE(std::fgets(buf, sizeof buf, pipe));
+  pclose(pipe);
+  CHECK(std::atoi(buf) == 128 + 15);
+  for (const auto& e : fs::directory_iterator(out.path())) FAIL("left behind: " << e.path());
+}

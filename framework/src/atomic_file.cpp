@@ -16,6 +16,25 @@ namespace c3reg {
 namespace fs = std::filesystem;
 
 namespace {
+// Paths being staged right now, so an interrupted program can remove them (fixed-size: no allocation in a handler).
+constexpr int kMaxStaged = 64;
+char g_staged[kMaxStaged][4096];
+std::atomic<bool> g_staged_used[kMaxStaged];
+
+int register_staged(const std::string& path) {
+  for (int i = 0; i < kMaxStaged; ++i) {
+    bool expected = false;
+    if (path.size() < sizeof g_staged[i] && g_staged_used[i].compare_exchange_strong(expected, true)) {
+      std::memcpy(g_staged[i], path.c_str(), path.size() + 1);
+      return i;
+    }
+  }
+  return -1;
+}
+void unregister_staged(int slot) {
+  if (slot >= 0) g_staged_used[slot] = false;
+}
+
 std::string temp_name(const std::string& path) {
   static std::atomic<int> counter{0};
   return path + ".tmp-" + std::to_string(getpid()) + "-" + std::to_string(counter++);
@@ -25,11 +44,13 @@ std::string temp_name(const std::string& path) {
 AtomicFile::AtomicFile(std::string path) : path_(std::move(path)), temp_path_(temp_name(path_)) {
   stream_ = std::fopen(temp_path_.c_str(), "wb");
   if (!stream_) fail(path_ + ": cannot write: " + std::strerror(errno));
+  slot_ = register_staged(temp_path_);
 }
 
 AtomicFile::~AtomicFile() {
   if (stream_) std::fclose(stream_);
   if (!committed_) std::remove(temp_path_.c_str());
+  unregister_staged(slot_);
 }
 
 void AtomicFile::write(const std::string& text) {
@@ -53,6 +74,7 @@ StagedDir::StagedDir(std::string final_dir, bool replace) : final_(std::move(fin
     fail(final_ + ": already exists; choose another output folder or pass --overwrite to replace it");
   staging_ = temp_name(final_);
   make_dirs(staging_);
+  slot_ = register_staged(staging_);
 }
 
 StagedDir::~StagedDir() {
@@ -60,6 +82,15 @@ StagedDir::~StagedDir() {
     std::error_code ec;
     fs::remove_all(staging_, ec);
   }
+  unregister_staged(slot_);
+}
+
+void remove_staged_outputs() noexcept {
+  for (int i = 0; i < kMaxStaged; ++i)
+    if (g_staged_used[i]) {
+      std::error_code ec;
+      fs::remove_all(g_staged[i], ec);
+    }
 }
 
 void StagedDir::commit() {

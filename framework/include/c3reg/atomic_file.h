@@ -21,6 +21,7 @@ class AtomicFile {
   std::string path_, temp_path_;
   std::FILE* stream_ = nullptr;
   bool committed_ = false;
+  int slot_ = -1;
 };
 
 // A fresh output folder built as DIR.tmp-<pid> and renamed to DIR at commit(). If DIR exists and `replace` is false
@@ -39,7 +40,12 @@ class StagedDir {
  private:
   std::string final_, staging_;
   bool replace_, committed_ = false;
+  int slot_ = -1;
 };
+
+// Removes every staging folder and temporary file still open, for a program that is being interrupted
+// (SIGINT, SIGTERM): destructors do not run then. Called from a signal handler, so it does the minimum.
+void remove_staged_outputs() noexcept;
 
 bool path_exists(const std::string& path);
 void make_dirs(const std::string& path);  // mkdir -p; Error naming the path on failure
