@@ -1,6 +1,8 @@
 // C3VD's 16-bit encodings (depth 0-100 mm, normals ±1, flow ±20 px) and the checked depth-frame reader.
 #include <catch2/catch.hpp>
 
+#include "test_helpers.h"
+
 #include <opencv2/imgcodecs.hpp>
 #include <unistd.h>
 
@@ -14,12 +16,7 @@ namespace {
 
 const double kDepthStepMm = 100.0 / 65535.0;
 
-std::string temp_dir() {
-  static int counter = 0;
-  const std::string dir = "/tmp/c3reg_test_codec_" + std::to_string(getpid()) + "_" + std::to_string(counter++);
-  c3reg::make_dirs(dir);
-  return dir;
-}
+std::string temp_dir() { return c3reg_test::scratch_dir("codec"); }
 
 cv::Mat ramp_depth_mm(int w, int h) {
   cv::Mat depth(h, w, CV_32F);

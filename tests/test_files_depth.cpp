@@ -8,6 +8,7 @@
 #include "c3reg/c3vd_codec.h"
 #include "c3reg/error.h"
 #include "files_depth.h"
+#include "test_helpers.h"
 
 using c3reg::FilesDepth;
 using Catch::Matchers::Contains;
@@ -16,8 +17,7 @@ namespace {
 
 // A sequence folder holding depth/0007.png: 40x30, 12.5 mm everywhere, in C3VD's 100 mm encoding.
 c3reg::KeyframeInput sequence_with_frame_7() {
-  static int counter = 0;
-  const std::string dir = "/tmp/c3reg_test_files_depth_" + std::to_string(getpid()) + "_" + std::to_string(counter++);
+  const std::string dir = c3reg_test::scratch_dir("files_depth");
   c3reg::make_dirs(dir + "/depth");
   REQUIRE(cv::imwrite(dir + "/depth/0007.png", c3reg::encode_depth_u16(cv::Mat(30, 40, CV_32F, cv::Scalar(12.5)))));
   c3reg::KeyframeInput keyframe;

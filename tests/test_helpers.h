@@ -9,7 +9,9 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <string>
+#include <vector>
 
 namespace c3reg_test {
 
@@ -30,6 +32,14 @@ class TempDir {
  private:
   std::string path_;
 };
+
+// A fresh folder that lives until the test process exits (each ctest test is its own process), for helpers that
+// hand out paths rather than own a TempDir.
+inline std::string scratch_dir(const std::string& tag) {
+  static std::vector<std::unique_ptr<TempDir>> dirs;
+  dirs.push_back(std::make_unique<TempDir>(tag));
+  return dirs.back()->path();
+}
 
 inline void write_file(const std::string& path, const std::string& text) {
   std::ofstream out(path);

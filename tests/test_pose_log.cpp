@@ -2,6 +2,8 @@
 // samples, the covered time range, and the write/read round trip.
 #include <catch2/catch.hpp>
 
+#include "test_helpers.h"
+
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -19,12 +21,7 @@ namespace {
 
 const double kPi = 3.14159265358979323846;
 
-std::string temp_dir() {
-  static int counter = 0;
-  const std::string dir = "/tmp/c3reg_test_pose_log_" + std::to_string(getpid()) + "_" + std::to_string(counter++);
-  c3reg::make_dirs(dir);
-  return dir;
-}
+std::string temp_dir() { return c3reg_test::scratch_dir("pose_log"); }
 
 std::string write_text(const std::string& text) {
   const std::string path = temp_dir() + "/pose.txt";

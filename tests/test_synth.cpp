@@ -2,6 +2,8 @@
 // trajectories inside the lumen.
 #include <catch2/catch.hpp>
 
+#include "test_helpers.h"
+
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <chrono>
@@ -227,7 +229,7 @@ TEST_CASE("centerline: resample_polyline keeps both ends and spaces evenly", "[s
 }
 
 TEST_CASE("centerline: read_centerline names the file and line of a malformed line", "[synth]") {
-  const std::string path = "/tmp/c3reg_test_synth_centerline.txt";
+  const std::string path = c3reg_test::scratch_dir("synth") + "/centerline.txt";
   {
     std::ofstream out(path);
     out << "# x y z\n1 2 3\n4 5 6\n";

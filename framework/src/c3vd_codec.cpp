@@ -43,12 +43,6 @@ const char* bit_depth_name(int depth) {
   }
 }
 
-std::string number_text(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", v);
-  return buf;
-}
-
 }  // namespace
 
 cv::Mat encode_depth_u16(const cv::Mat& depth_mm, double full_scale_mm) {

@@ -1,6 +1,8 @@
 // Formatting of located error messages ("FILE:LINE: what was expected").
 #include "c3reg/error.h"
 
+#include <cstdio>
+
 namespace c3reg {
 
 std::string located(const std::string& file, int line, const std::string& message) {
@@ -10,6 +12,12 @@ std::string located(const std::string& file, int line, const std::string& messag
 }
 
 void fail(const std::string& message) { throw Error(message); }
+
+std::string number_text(double value, int significant_digits) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.*g", significant_digits, value);
+  return buf;
+}
 
 void fail_at(const std::string& file, int line, const std::string& message) {
   throw Error(located(file, line, message));

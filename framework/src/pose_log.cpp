@@ -18,12 +18,6 @@ namespace {
 
 constexpr int kValuesPerLine = 17;  // time + 16 matrix entries
 
-std::string number_text(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
-
 // Tokens of one line: comma-separated when it has a comma (each trimmed, an empty one is kept so it is refused
 // as "not a number"), otherwise whitespace-separated.
 std::vector<std::string> split_values(const std::string& line) {
@@ -79,7 +73,7 @@ PoseLog::PoseLog(const std::string& path) : path_(path) {
     const double time_s = values[0];
     if (!times_s_.empty() && !(time_s > times_s_.back()))
       fail_at(path, line_number,
-              "time " + number_text(time_s) + " s is not after the previous sample's " + number_text(times_s_.back()) +
+              "time " + number_text(time_s, 17) + " s is not after the previous sample's " + number_text(times_s_.back(), 17) +
                   " s (line " + std::to_string(previous_line) + "); timestamps must increase");
     const std::vector<double> matrix(values + 1, values + kValuesPerLine);
     poses_.push_back(isometry_from_column_major(matrix, located(path, line_number, "pose matrix (column-major)")));
@@ -93,8 +87,8 @@ PoseLog::PoseLog(const std::string& path) : path_(path) {
 Eigen::Isometry3d PoseLog::at(double time_s) const {
   if (!(time_s >= times_s_.front() && time_s <= times_s_.back()))
     fail_at(path_, 0,
-            "time " + number_text(time_s) + " s is outside the pose log's range [" + number_text(times_s_.front()) +
-                ", " + number_text(times_s_.back()) + "] s");
+            "time " + number_text(time_s, 17) + " s is outside the pose log's range [" + number_text(times_s_.front(), 17) +
+                ", " + number_text(times_s_.back(), 17) + "] s");
   // First sample strictly after time_s; the last sample itself is returned as is.
   const auto upper = std::upper_bound(times_s_.begin(), times_s_.end(), time_s);
   if (upper == times_s_.end()) return poses_.back();
@@ -120,12 +114,12 @@ void write_pose_log(const std::string& path, const std::vector<double>& times_s,
     if (!(times_s[i] > times_s[i - 1]))
       fail_at(path, 0,
               "cannot write a pose log whose times do not increase (sample " + std::to_string(i) + ": " +
-                  number_text(times_s[i]) + " s after " + number_text(times_s[i - 1]) + " s)");
+                  number_text(times_s[i], 17) + " s after " + number_text(times_s[i - 1], 17) + " s)");
 
   AtomicFile file(path);
   for (std::size_t i = 0; i < times_s.size(); ++i) {
-    std::string line = number_text(times_s[i]);
-    for (double v : matrix_column_major(poses[i])) line += ',' + number_text(v);
+    std::string line = number_text(times_s[i], 17);
+    for (double v : matrix_column_major(poses[i])) line += ',' + number_text(v, 17);
     file.write(line + '\n');
   }
   file.commit();

@@ -104,12 +104,6 @@ YAML::Node transform_yaml(const Eigen::Isometry3d& T) {
   return node;
 }
 
-std::string fmt(double v, int precision = 6) {
-  std::ostringstream s;
-  s << std::setprecision(precision) << v;
-  return s.str();
-}
-
 }  // namespace
 
 Eigen::Isometry3d run_registration(const RunConfig& run, const Registry& registry, const RegisterOptions& options,
@@ -153,7 +147,7 @@ Eigen::Isometry3d run_registration(const RunConfig& run, const Registry& registr
   Mesh mesh = load_obj(seq.mesh_path);
   renderer->set_mesh(mesh);
   log << "c3reg register: " << keyframes.size() << " keyframes of " << num_frames << " frames, mesh "
-      << mesh.triangle_count() << " triangles (loaded and BVH built in " << fmt(seconds_since(t_mesh), 3) << " s), "
+      << mesh.triangle_count() << " triangles (loaded and BVH built in " << number_text(seconds_since(t_mesh), 3) << " s), "
       << W << "x" << H << " camera '" << run.camera.name << "', loss '" << run.loss.name << "', optimizer '"
       << run.optimizer_stages.front().name << (run.optimizer_is_list ? "' (first stage)\n" : "'\n");
 
@@ -187,8 +181,8 @@ Eigen::Isometry3d run_registration(const RunConfig& run, const Registry& registr
       rows.push_back(row);
       if (!options.quiet)
         log << "stage " << stage + 1 << "/" << n_stages << " scale " << scale << "  gen " << r.generation
-            << "  evals " << r.evaluations << "  best " << fmt(r.best_value, 8) << "  mean " << fmt(r.mean_value, 8)
-            << "  sigma " << fmt(r.sigma, 3) << "  " << fmt(seconds_since(t_stage), 3) << " s\n"
+            << "  evals " << r.evaluations << "  best " << number_text(r.best_value, 8) << "  mean " << number_text(r.mean_value, 8)
+            << "  sigma " << number_text(r.sigma, 3) << "  " << number_text(seconds_since(t_stage), 3) << " s\n"
             << std::flush;
     };
     StageRecord record;
@@ -203,7 +197,7 @@ Eigen::Isometry3d run_registration(const RunConfig& run, const Registry& registr
       T_current = objective->model_transform(record.result.best_x);
     log << "stage " << stage + 1 << " done: " << stop_reason_name(record.result.stop_reason) << " ("
         << record.result.message << "), " << record.result.evaluations << " evaluations, "
-        << fmt(record.wall_time_s, 3) << " s, loss " << fmt(std::min(record.result.best_value, centre_value), 8) << "\n";
+        << number_text(record.wall_time_s, 3) << " s, loss " << number_text(std::min(record.result.best_value, centre_value), 8) << "\n";
     stages.push_back(record);
     half_range *= run.registration.stage_shrink;
     last_objective = std::move(objective);
@@ -290,7 +284,7 @@ Eigen::Isometry3d run_registration(const RunConfig& run, const Registry& registr
     }
   }
   staged.commit();
-  log << "wrote " << staged.final_path() << "/result.yaml (" << evaluations << " evaluations, " << fmt(wall_time_s, 4)
+  log << "wrote " << staged.final_path() << "/result.yaml (" << evaluations << " evaluations, " << number_text(wall_time_s, 4)
       << " s)\n";
   return T_current;
 }

@@ -12,12 +12,6 @@ namespace {
 
 constexpr double kRigidTolerance = 1e-4;
 
-std::string number_text(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
-
 Eigen::Isometry3d isometry_from_matrix(const Eigen::Matrix4d& M, const std::string& where) {
   const std::string problem = rigidity_problem(M);
   if (!problem.empty()) fail(where + ": not a rigid transform: " + problem);

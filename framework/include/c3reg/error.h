@@ -15,6 +15,8 @@ class Error : public std::runtime_error {
 // "FILE:LINE: message" (line is 1-based; line <= 0 leaves it out).
 std::string located(const std::string& file, int line, const std::string& message);
 [[noreturn]] void fail(const std::string& message);
+// A number for a message: printf's %g with this many significant digits (17 reads back exactly).
+std::string number_text(double value, int significant_digits = 6);
 [[noreturn]] void fail_at(const std::string& file, int line, const std::string& message);
 
 }  // namespace c3reg
