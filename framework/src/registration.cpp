@@ -20,6 +20,8 @@
 #include "c3reg/mesh.h"
 #include "c3reg/optimizer.h"
 #include "c3reg/pose_log.h"
+#include "c3reg/sequence_inputs.h"
+#include "c3reg/transform_file.h"
 #include "c3reg/version.h"
 
 namespace c3reg {
@@ -42,25 +44,6 @@ struct GenerationRow {
   GenerationReport report;
   TransformParams delta_params;  // best-so-far relative to the stage centre
 };
-
-cv::Mat load_mask(const SequenceSettings& s, int width, int height) {
-  if (s.mask_path.empty()) return cv::Mat();
-  cv::Mat mask = read_image(s.mask_path);
-  if (mask.cols != width || mask.rows != height)
-    fail(s.mask_path + ": mask is " + std::to_string(mask.cols) + "x" + std::to_string(mask.rows) + ", expected " +
-         std::to_string(width) + "x" + std::to_string(height) + " (the camera's size)");
-  if (mask.channels() == 3) cv::cvtColor(mask, mask, cv::COLOR_BGR2GRAY);
-  if (mask.channels() == 4) cv::cvtColor(mask, mask, cv::COLOR_BGRA2GRAY);
-  if (mask.depth() != CV_8U) mask.convertTo(mask, CV_8U, 1.0 / 257.0);
-  return mask > 127;
-}
-
-int count_frames(const SequenceSettings& s) {
-  int n = 0;
-  while (path_exists(s.rgb_path(n))) ++n;
-  if (n == 0) fail(s.rgb_path(0) + ": no such file (the first video frame; check sequence.rgb_folder and rgb_pattern)");
-  return n;
-}
 
 cv::Mat scaled_mask(const cv::Mat& mask, const CameraModel& camera) {
   if (mask.empty()) return mask;
@@ -93,16 +76,6 @@ cv::Mat overlay_image(const cv::Mat& rgb, const KeyframeFeatures& target, const 
   return base;
 }
 
-YAML::Node transform_yaml(const Eigen::Isometry3d& T) {
-  YAML::Node node;
-  TransformParams p = params_from_transform(T);
-  std::vector<double> params(p.data(), p.data() + 6);
-  node["params"] = params;
-  node["params"].SetStyle(YAML::EmitterStyle::Flow);
-  node["matrix_row_major"] = matrix_row_major(T);
-  node["matrix_row_major"].SetStyle(YAML::EmitterStyle::Flow);
-  return node;
-}
 
 }  // namespace
 
@@ -122,12 +95,12 @@ Eigen::Isometry3d run_registration(const RunConfig& run, const Registry& registr
   const int W = camera->width_px(), H = camera->height_px();
 
   // Every input is read and checked before the first render.
-  const int num_frames = seq.num_frames > 0 ? seq.num_frames : count_frames(seq);
+  const int num_frames = sequence_frame_count(seq);
   const std::vector<int> keyframes = run.keyframes.indices(num_frames);
   PoseLog pose_log(seq.pose_log_path);
   std::vector<Eigen::Isometry3d> T_world_camera;
   for (int f : keyframes) T_world_camera.push_back(camera_pose_from_robot(seq.hand_eye, pose_log.at(seq.frame_time_s(f))));
-  cv::Mat mask = load_mask(seq, W, H);
+  cv::Mat mask = load_sequence_mask(seq, W, H);
   std::vector<cv::Mat> rgb(keyframes.size()), target_depth(keyframes.size());
   for (std::size_t k = 0; k < keyframes.size(); ++k) {
     KeyframeInput in;

@@ -9,7 +9,9 @@
 
 namespace c3reg {
 
-Eigen::Isometry3d read_transform_file(const std::string& path, const std::string& key) {
+namespace {
+
+YAML::Node load_yaml(const std::string& path) {
   if (!path_exists(path)) fail(path + ": no such file");
   YAML::Node root;
   try {
@@ -19,8 +21,10 @@ Eigen::Isometry3d read_transform_file(const std::string& path, const std::string
   } catch (const YAML::Exception& e) {
     fail(path + ": cannot read: " + e.what());
   }
-  YAML::Node node = root[key];
-  if (!node) fail(path + ": has no '" + key + "' (expected " + key + ": {matrix_row_major: [16 values]})");
+  return root;
+}
+
+Eigen::Isometry3d transform_from_node(const std::string& path, const std::string& key, const YAML::Node& node) {
   try {
     if (node["matrix_row_major"])
       return isometry_from_row_major(node["matrix_row_major"].as<std::vector<double>>(),
@@ -36,6 +40,38 @@ Eigen::Isometry3d read_transform_file(const std::string& path, const std::string
     fail_at(path, node.Mark().line + 1, key + ": expected numbers: " + e.what());
   }
   fail_at(path, node.Mark().line + 1, key + ": expected matrix_row_major: [16 values] or params: [6 values]");
+}
+
+}  // namespace
+
+Eigen::Isometry3d read_transform_file(const std::string& path, const std::string& key) {
+  std::string found;
+  return read_transform_file(path, std::vector<std::string>{key}, &found);
+}
+
+Eigen::Isometry3d read_transform_file(const std::string& path, const std::vector<std::string>& keys,
+                                      std::string* found_key) {
+  const YAML::Node root = load_yaml(path);
+  std::string names;
+  for (const auto& key : keys) {
+    if (const YAML::Node node = root[key]) {
+      *found_key = key;
+      return transform_from_node(path, key, node);
+    }
+    names += (names.empty() ? "'" : " or '") + key + "'";
+  }
+  fail(path + ": has no " + names + " (expected " + keys.front() + ": {matrix_row_major: [16 values]})");
+}
+
+YAML::Node transform_yaml(const Eigen::Isometry3d& T) {
+  YAML::Node node;
+  TransformParams p = params_from_transform(T);
+  std::vector<double> params(p.data(), p.data() + 6);
+  node["params"] = params;
+  node["params"].SetStyle(YAML::EmitterStyle::Flow);
+  node["matrix_row_major"] = matrix_row_major(T);
+  node["matrix_row_major"].SetStyle(YAML::EmitterStyle::Flow);
+  return node;
 }
 
 }  // namespace c3reg

@@ -3,10 +3,20 @@
 
 #include <Eigen/Geometry>
 #include <string>
+#include <vector>
+
+namespace YAML {
+class Node;
+}
 
 namespace c3reg {
 
 // Reads `key` of the YAML file (its matrix_row_major, else its params). Error naming the file and key otherwise.
 Eigen::Isometry3d read_transform_file(const std::string& path, const std::string& key);
+// The first of `keys` the file has (its name in *found_key); Error naming the file and every key when it has none.
+Eigen::Isometry3d read_transform_file(const std::string& path, const std::vector<std::string>& keys,
+                                      std::string* found_key);
+// {params: [6] (C3VD's modelTransform convention), matrix_row_major: [16]}, the form the readers accept.
+YAML::Node transform_yaml(const Eigen::Isometry3d& T);
 
 }  // namespace c3reg

@@ -1,0 +1,32 @@
+// The scope mask and the frame count of a sequence, shared by registration and ground-truth rendering.
+#include "c3reg/sequence_inputs.h"
+
+#include <opencv2/imgproc.hpp>
+
+#include "c3reg/atomic_file.h"
+#include "c3reg/error.h"
+#include "c3reg/image_io.h"
+
+namespace c3reg {
+
+cv::Mat load_sequence_mask(const SequenceSettings& s, int width, int height) {
+  if (s.mask_path.empty()) return cv::Mat();
+  cv::Mat mask = read_image(s.mask_path);
+  if (mask.cols != width || mask.rows != height)
+    fail(s.mask_path + ": mask is " + std::to_string(mask.cols) + "x" + std::to_string(mask.rows) + ", expected " +
+         std::to_string(width) + "x" + std::to_string(height) + " (the camera's size)");
+  if (mask.channels() == 3) cv::cvtColor(mask, mask, cv::COLOR_BGR2GRAY);
+  if (mask.channels() == 4) cv::cvtColor(mask, mask, cv::COLOR_BGRA2GRAY);
+  if (mask.depth() != CV_8U) mask.convertTo(mask, CV_8U, 1.0 / 257.0);
+  return mask > 127;
+}
+
+int sequence_frame_count(const SequenceSettings& s) {
+  if (s.num_frames > 0) return s.num_frames;
+  int n = 0;
+  while (path_exists(s.rgb_path(n))) ++n;
+  if (n == 0) fail(s.rgb_path(0) + ": no such file (the first video frame; check sequence.rgb_folder and rgb_pattern)");
+  return n;
+}
+
+}  // namespace c3reg
