@@ -41,8 +41,11 @@ TEST_CASE("a plugin built for another ABI is refused with the file and both vers
   c3reg::Registry registry;
   const std::string lib = kTestPlugins + "/wrong_abi/libc3reg_wrong_abi.so";
   CHECK_THROWS_WITH(c3reg::load_plugin_library(&registry, lib), Contains(lib));
-  CHECK_THROWS_WITH(c3reg::load_plugin_library(&registry, lib), Contains("ABI version 42"));
-  CHECK_THROWS_WITH(c3reg::load_plugin_library(&registry, lib), Contains("ABI version 1;"));
+  // wrong_abi.cpp declares this c3reg's ABI version + 41.
+  CHECK_THROWS_WITH(c3reg::load_plugin_library(&registry, lib),
+                    Contains("ABI version " + std::to_string(C3REG_PLUGIN_ABI_VERSION + 41)));
+  CHECK_THROWS_WITH(c3reg::load_plugin_library(&registry, lib),
+                    Contains("ABI version " + std::to_string(C3REG_PLUGIN_ABI_VERSION) + ";"));
   CHECK_THROWS_WITH(c3reg::load_plugin_library(&registry, lib), Contains("rebuild"));
 }
 

@@ -22,8 +22,8 @@ namespace YAML {
 class Node;
 }
 
-// Bump when any public interface, struct layout or registry type changes.
-#define C3REG_PLUGIN_ABI_VERSION 1u
+// Bump when any public interface, struct layout or registry type changes. 2: Renderer::render_occlusion.
+#define C3REG_PLUGIN_ABI_VERSION 2u
 // Bump when something is added compatibly; a plugin may be built against an older API than the loader's.
 #define C3REG_PLUGIN_API_VERSION 1u
 

@@ -39,6 +39,14 @@ class Renderer : public Component {
   // over the image when called outside a parallel region.
   virtual void render(const RayTable& rays, const Eigen::Isometry3d& T_model_camera, unsigned outputs,
                       RenderResult* result) const = 0;
+
+  // The occlusion frame (C3VD's): CV_8U, 255 where the pixel's surface hides another part of the mesh closer than
+  // max_distance_mm to the camera origin, else 0 (also where no hit or inactive). "Hides" means the ray, past its
+  // first hit, meets a surface facing the way the first one faces (a surface the camera would see were the first
+  // removed); a surface facing the other way is the far side of the same sheet of tissue, such as the back of a fold,
+  // and does not count on its own. Thread-safe as render(). The default says the renderer cannot do it.
+  virtual void render_occlusion(const RayTable& rays, const Eigen::Isometry3d& T_model_camera,
+                                double max_distance_mm, cv::Mat* occlusion) const;
 };
 
 }  // namespace c3reg

@@ -158,6 +158,123 @@ void trace_tile(int packet_width, RTCScene scene, const RayTable& rays, const Po
   }
 }
 
+// Occlusion: a packet's rays are traced on past each hit until they meet a surface facing the way their first hit
+// faces (255), leave the range, or miss (0). Embree's Ng follows the triangle's winding, so "facing the same way"
+// is the sign of Ng·dir; a consistently wound mesh needs no particular orientation.
+constexpr int kMaxOcclusionLayers = 64;  // a ray crossing more surfaces than this within range counts as occluding
+
+inline float step_past_hit_mm(float t) { return 1e-3f + 1e-5f * t; }  // beyond float error at t, below any fold
+
+template <class P>
+void occlusion_tile_packets(RTCScene scene, const RayTable& rays, const Pose& pose, float max_distance_mm,
+                            uint8_t* occlusion, Tile tile) {
+  constexpr int N = P::kSize;
+  RTCIntersectContext context = coherent_context();
+  alignas(64) typename P::RayHit rh;
+  alignas(64) int valid[N];
+  std::size_t pixel[N];
+  int first_side[N];
+  for (int by = tile.y0; by < tile.y1; by += P::kBlockH) {
+    for (int bx = tile.x0; bx < tile.x1; bx += P::kBlockW) {
+      int live = 0;
+      for (int k = 0; k < N; ++k) {
+        const int u = bx + k % P::kBlockW, v = by + k / P::kBlockW;
+        valid[k] = 0;
+        first_side[k] = 0;
+        rh.ray.tnear[k] = kTnearMm;
+        rh.ray.tfar[k] = max_distance_mm;
+        rh.ray.time[k] = 0.f;
+        rh.ray.mask[k] = ~0u;
+        rh.ray.id[k] = k;
+        rh.ray.flags[k] = 0;
+        rh.ray.org_x[k] = pose.camera_origin_model_mm.x();
+        rh.ray.org_y[k] = pose.camera_origin_model_mm.y();
+        rh.ray.org_z[k] = pose.camera_origin_model_mm.z();
+        rh.ray.dir_x[k] = rh.ray.dir_y[k] = 0.f;
+        rh.ray.dir_z[k] = 1.f;
+        if (u >= tile.x1 || v >= tile.y1) continue;
+        const std::size_t i = rays.index(u, v);
+        pixel[k] = i;
+        if (!rays.active[i]) continue;
+        // The table's directions are unit: t is the distance from the camera origin, which the range is measured in.
+        const Eigen::Vector3f dir_model = pose.R_model_camera * rays.ray_camera[i];
+        rh.ray.dir_x[k] = dir_model.x();
+        rh.ray.dir_y[k] = dir_model.y();
+        rh.ray.dir_z[k] = dir_model.z();
+        valid[k] = -1;
+        ++live;
+      }
+      for (int layer = 0; layer < kMaxOcclusionLayers && live > 0; ++layer) {
+        for (int k = 0; k < N; ++k) rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+        P::intersect(valid, scene, &context, &rh);
+        for (int k = 0; k < N; ++k) {
+          if (!valid[k]) continue;
+          if (rh.hit.geomID[k] == RTC_INVALID_GEOMETRY_ID) {  // nothing more within range
+            valid[k] = 0;
+            --live;
+            continue;
+          }
+          const float facing = rh.hit.Ng_x[k] * rh.ray.dir_x[k] + rh.hit.Ng_y[k] * rh.ray.dir_y[k] +
+                               rh.hit.Ng_z[k] * rh.ray.dir_z[k];
+          const int side = facing < 0.f ? -1 : 1;
+          if (first_side[k] == 0) {
+            first_side[k] = side;
+          } else if (side == first_side[k]) {
+            occlusion[pixel[k]] = 255;
+            valid[k] = 0;
+            --live;
+            continue;
+          }
+          rh.ray.tnear[k] = rh.ray.tfar[k] + step_past_hit_mm(rh.ray.tfar[k]);
+          rh.ray.tfar[k] = max_distance_mm;
+          if (!(rh.ray.tnear[k] < rh.ray.tfar[k])) {
+            valid[k] = 0;
+            --live;
+          }
+        }
+      }
+      if (live > 0)  // still crossing surfaces after kMaxOcclusionLayers: a pile of sheets, which hides something
+        for (int k = 0; k < N; ++k)
+          if (valid[k]) occlusion[pixel[k]] = 255;
+    }
+  }
+}
+
+void occlusion_tile(int packet_width, RTCScene scene, const RayTable& rays, const Pose& pose, float max_distance_mm,
+                    uint8_t* occlusion, Tile tile) {
+  switch (packet_width) {
+    case 4: return occlusion_tile_packets<Packet4>(scene, rays, pose, max_distance_mm, occlusion, tile);
+    case 8: return occlusion_tile_packets<Packet8>(scene, rays, pose, max_distance_mm, occlusion, tile);
+    default: return occlusion_tile_packets<Packet16>(scene, rays, pose, max_distance_mm, occlusion, tile);
+  }
+}
+
+// Runs fn(tile) over the image's tiles: in parallel, or on the calling thread alone inside an outer parallel region
+// (a population, or frames, scored in parallel).
+template <class Fn>
+void for_each_tile(int rows, int cols, Fn fn) {
+  const int tiles_x = (cols + kTileWidthPx - 1) / kTileWidthPx, tiles_y = (rows + kTileHeightPx - 1) / kTileHeightPx;
+  const int tile_count = tiles_x * tiles_y;
+#pragma omp parallel
+  {
+    // Embree asks for flush-to-zero: denormals in the traversal are slow. Restored so the caller's maths is
+    // untouched.
+    const unsigned saved_csr = _mm_getcsr();
+    _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
+    _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
+#pragma omp for schedule(dynamic)
+    for (int t = 0; t < tile_count; ++t) {
+      Tile tile;
+      tile.x0 = (t % tiles_x) * kTileWidthPx;
+      tile.y0 = (t / tiles_x) * kTileHeightPx;
+      tile.x1 = std::min(tile.x0 + kTileWidthPx, cols);
+      tile.y1 = std::min(tile.y0 + kTileHeightPx, rows);
+      fn(tile);
+    }
+    _mm_setcsr(saved_csr);
+  }
+}
+
 template <class T>
 T* output_buffer(bool wanted, int rows, int cols, int type, cv::Mat* mat) {
   if (!wanted) return nullptr;
@@ -251,8 +368,7 @@ void EmbreeRenderer::set_mesh(const Mesh& mesh) {
   throw_if_device_failed("building the BVH of " + std::to_string(mesh.faces.size()) + " triangles");
 }
 
-void EmbreeRenderer::render(const RayTable& rays, const Eigen::Isometry3d& T_model_camera, unsigned outputs,
-                            RenderResult* result) const {
+void EmbreeRenderer::check_can_render(const RayTable& rays) const {
   if (!scene_) fail("embree: render() called before set_mesh()");
   const std::size_t pixel_count = static_cast<std::size_t>(rays.width_px) * rays.height_px;
   if (rays.ray_camera.size() != pixel_count || rays.active.size() != pixel_count) {
@@ -260,6 +376,11 @@ void EmbreeRenderer::render(const RayTable& rays, const Eigen::Isometry3d& T_mod
          " px has " + std::to_string(rays.ray_camera.size()) + " rays and " + std::to_string(rays.active.size()) +
          " active flags");
   }
+}
+
+void EmbreeRenderer::render(const RayTable& rays, const Eigen::Isometry3d& T_model_camera, unsigned outputs,
+                            RenderResult* result) const {
+  check_can_render(rays);
 
   const int rows = rays.height_px, cols = rays.width_px;
   Outputs out;
@@ -275,29 +396,26 @@ void EmbreeRenderer::render(const RayTable& rays, const Eigen::Isometry3d& T_mod
   pose.R_model_camera = T_model_camera.linear().cast<float>();
   pose.camera_origin_model_mm = T_model_camera.translation().cast<float>();
 
-  const int tiles_x = (cols + kTileWidthPx - 1) / kTileWidthPx, tiles_y = (rows + kTileHeightPx - 1) / kTileHeightPx;
-  const int tile_count = tiles_x * tiles_y;
   const int packet_width = packet_width_;
   RTCScene scene = scene_;
-  // Inside an outer parallel region (a population scored in parallel) this runs on the calling thread alone.
-#pragma omp parallel
-  {
-    // Embree asks for flush-to-zero: denormals in the traversal are slow. Restored so the caller's maths is
-    // untouched.
-    const unsigned saved_csr = _mm_getcsr();
-    _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
-    _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
-#pragma omp for schedule(dynamic)
-    for (int t = 0; t < tile_count; ++t) {
-      Tile tile;
-      tile.x0 = (t % tiles_x) * kTileWidthPx;
-      tile.y0 = (t / tiles_x) * kTileHeightPx;
-      tile.x1 = std::min(tile.x0 + kTileWidthPx, cols);
-      tile.y1 = std::min(tile.y0 + kTileHeightPx, rows);
-      trace_tile(packet_width, scene, rays, pose, out, tile);
-    }
-    _mm_setcsr(saved_csr);
-  }
+  for_each_tile(rows, cols, [&](Tile tile) { trace_tile(packet_width, scene, rays, pose, out, tile); });
+}
+
+void EmbreeRenderer::render_occlusion(const RayTable& rays, const Eigen::Isometry3d& T_model_camera,
+                                      double max_distance_mm, cv::Mat* occlusion) const {
+  check_can_render(rays);
+  if (!(max_distance_mm > 0)) fail("embree: occlusion range " + std::to_string(max_distance_mm) + " mm must be > 0");
+  const int rows = rays.height_px, cols = rays.width_px;
+  occlusion->create(rows, cols, CV_8U);
+  occlusion->setTo(0);
+  uint8_t* occ = occlusion->ptr<uint8_t>();
+  Pose pose;
+  pose.R_model_camera = T_model_camera.linear().cast<float>();
+  pose.camera_origin_model_mm = T_model_camera.translation().cast<float>();
+  const int packet_width = packet_width_;
+  const float range = static_cast<float>(max_distance_mm);
+  RTCScene scene = scene_;
+  for_each_tile(rows, cols, [&](Tile tile) { occlusion_tile(packet_width, scene, rays, pose, range, occ, tile); });
 }
 
 }  // namespace c3reg

@@ -33,10 +33,15 @@ class EmbreeRenderer final : public Renderer {
   void set_mesh(const Mesh& mesh) override;
   void render(const RayTable& rays, const Eigen::Isometry3d& T_model_camera, unsigned outputs,
               RenderResult* result) const override;
+  // Each ray is traced on past its hits (packets again) until a surface facing the first one's way, nothing, or
+  // max_distance_mm; most rays end after two hits.
+  void render_occlusion(const RayTable& rays, const Eigen::Isometry3d& T_model_camera, double max_distance_mm,
+                        cv::Mat* occlusion) const override;
 
   int packet_width() const { return packet_width_; }  // 4, 8 or 16 (auto resolved)
 
  private:
+  void check_can_render(const RayTable& rays) const;
   static void on_device_error(void* self, RTCError code, const char* message);
   void throw_if_device_failed(const std::string& during);
 
