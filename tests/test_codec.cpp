@@ -3,6 +3,8 @@
 
 #include "test_helpers.h"
 
+#include <cmath>
+#include <limits>
 #include <opencv2/imgcodecs.hpp>
 #include <unistd.h>
 
@@ -110,4 +112,21 @@ TEST_CASE("codec: flow puts dx in R and dy in G (±20 px) and round-trips", "[co
   CHECK(code.at<cv::Vec3w>(1) == cv::Vec3w(0, 32768, 32768));
   const cv::Mat back = c3reg::decode_flow_u16(code);
   CHECK(cv::norm(back, flow, cv::NORM_INF) <= 40.0 / 65535);
+}
+
+TEST_CASE("codec: flow without a value is B = 65535 with zero motion, and decodes to NaN", "[codec]") {
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  cv::Mat flow(1, 3, CV_32FC2);
+  flow.at<cv::Vec2f>(0) = cv::Vec2f(nan, nan);
+  flow.at<cv::Vec2f>(1) = cv::Vec2f(1.5f, nan);  // half a value is no value
+  flow.at<cv::Vec2f>(2) = cv::Vec2f(-25.f, 25.f);  // beyond ±20 px: clamped, still a value
+  const cv::Mat code = c3reg::encode_flow_u16(flow);
+  CHECK(code.at<cv::Vec3w>(0) == cv::Vec3w(65535, 32768, 32768));
+  CHECK(code.at<cv::Vec3w>(1) == cv::Vec3w(65535, 32768, 32768));
+  CHECK(code.at<cv::Vec3w>(2) == cv::Vec3w(0, 65535, 0));
+  const cv::Mat back = c3reg::decode_flow_u16(code);
+  CHECK(std::isnan(back.at<cv::Vec2f>(0)[0]));
+  CHECK(std::isnan(back.at<cv::Vec2f>(1)[1]));
+  CHECK(back.at<cv::Vec2f>(2)[0] == -20.f);
+  CHECK(back.at<cv::Vec2f>(2)[1] == 20.f);
 }

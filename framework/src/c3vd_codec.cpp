@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include "c3reg/error.h"
 #include "c3reg/image_io.h"
@@ -96,7 +97,9 @@ cv::Mat encode_flow_u16(const cv::Mat& flow_px) {
   for (int r = 0; r < code.rows; ++r)
     for (int c = 0; c < code.cols; ++c) {
       const cv::Vec2f f = flow_px.at<cv::Vec2f>(r, c);
-      code.at<cv::Vec3w>(r, c) = cv::Vec3w(0, to_code(f[1], -s, s, zero), to_code(f[0], -s, s, zero));
+      const bool has_value = std::isfinite(f[0]) && std::isfinite(f[1]);
+      code.at<cv::Vec3w>(r, c) = has_value ? cv::Vec3w(0, to_code(f[1], -s, s, zero), to_code(f[0], -s, s, zero))
+                                           : cv::Vec3w(kC3vdFlowNoValueB, zero, zero);
     }
   return code;
 }
@@ -104,11 +107,13 @@ cv::Mat encode_flow_u16(const cv::Mat& flow_px) {
 cv::Mat decode_flow_u16(const cv::Mat& flow_bgr_u16) {
   require_type(flow_bgr_u16, CV_16UC3, "decode_flow_u16", "16-bit 3-channel");
   const double s = kC3vdFlowFullScalePx;
+  const float no_value = std::numeric_limits<float>::quiet_NaN();
   cv::Mat flow(flow_bgr_u16.size(), CV_32FC2);
   for (int r = 0; r < flow.rows; ++r)
     for (int c = 0; c < flow.cols; ++c) {
       const cv::Vec3w b = flow_bgr_u16.at<cv::Vec3w>(r, c);
-      flow.at<cv::Vec2f>(r, c) = cv::Vec2f(from_code(b[2], -s, s), from_code(b[1], -s, s));
+      flow.at<cv::Vec2f>(r, c) = b[0] == kC3vdFlowNoValueB ? cv::Vec2f(no_value, no_value)
+                                                           : cv::Vec2f(from_code(b[2], -s, s), from_code(b[1], -s, s));
     }
   return flow;
 }

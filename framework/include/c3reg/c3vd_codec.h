@@ -21,9 +21,12 @@ cv::Mat encode_normals_u16(const cv::Mat& normals_xyz);
 // CV_16UC3 in BGR order (as cv::imread gives) -> CV_32FC3 with channels (x, y, z).
 cv::Mat decode_normals_u16(const cv::Mat& normals_bgr_u16);
 
-// CV_32FC2 flow (dx, dy) px -> CV_16UC3 in BGR order (R = dx, G = dy, B = 0). Clamped to ±20 px.
+// CV_32FC2 flow (dx, dy) px -> CV_16UC3 in BGR order (R = dx, G = dy, B = 0), clamped to ±20 px. A pixel with no
+// value (NaN: no surface, or its point is hidden or outside the previous frame) gets B = 65535 and R = G = 32768,
+// zero motion, so a reader that ignores B sees no motion there rather than a false one.
+constexpr uint16_t kC3vdFlowNoValueB = 65535;
 cv::Mat encode_flow_u16(const cv::Mat& flow_px);
-// CV_16UC3 in BGR order -> CV_32FC2 (dx, dy) px.
+// CV_16UC3 in BGR order -> CV_32FC2 (dx, dy) px; NaN where B marks no value.
 cv::Mat decode_flow_u16(const cv::Mat& flow_bgr_u16);
 
 // Reads a C3VD-style depth frame (16-bit single-channel PNG/TIFF, read with cv::IMREAD_UNCHANGED) and returns
