@@ -1,5 +1,6 @@
 # The framework core (libc3reg_core.so: interfaces, config, registry, pipeline) and the c3reg program.
-file(GLOB C3REG_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/src/synth/*.cpp)
+file(GLOB C3REG_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/src/synth/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/src/gt/*.cpp)
 
 add_custom_target(c3reg_version
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DVERSION=${PROJECT_VERSION}
@@ -15,7 +16,7 @@ target_include_directories(c3reg_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(c3reg_core PUBLIC Eigen3::Eigen ${OpenCV_LIBS} yaml-cpp OpenMP::OpenMP_CXX Threads::Threads
-                                 PRIVATE tinyobjloader::tinyobjloader ${CMAKE_DL_LIBS})
+                                 PRIVATE tinyobjloader::tinyobjloader OpenEXR::OpenEXR ${CMAKE_DL_LIBS})
 target_compile_definitions(c3reg_core PRIVATE
   C3REG_BUILD_PLUGIN_DIR="${C3REG_PLUGIN_DIR}" C3REG_INSTALL_PLUGIN_DIR="${C3REG_INSTALL_PLUGIN_DIR}"
   C3REG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -8,6 +8,7 @@ packages=(
   libopencv-dev        # Canny, Gaussian blur, image codecs
   libyaml-cpp-dev      # configs and results, with line numbers for errors
   libtinyobjloader-dev # Wavefront OBJ parsing
+  libopenexr-dev       # lossless float ground truth (rendergt --exr)
   libcli11-dev         # command-line parsing
   catch2               # the test suite
 )
