@@ -18,6 +18,7 @@ void add_register_command(CLI::App& app, Action* action);
 void add_evaluate_command(CLI::App& app, Action* action);
 void add_synth_commands(CLI::App& app, Action* action);
 void add_bench_commands(CLI::App& app, Action* action);
+void add_rendergt_command(CLI::App& app, Action* action);
 
 // Loads the plugins of the default folders, `extra` and $C3REG_PLUGIN_PATH into a process-wide registry.
 c3reg::Registry& loaded_registry(const std::vector<std::string>& extra);

@@ -42,6 +42,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   c3reg_app::Action action;
   c3reg_app::add_register_command(app, &action);
+  c3reg_app::add_rendergt_command(app, &action);
   c3reg_app::add_evaluate_command(app, &action);
   c3reg_app::add_synth_commands(app, &action);
   c3reg_app::add_bench_commands(app, &action);

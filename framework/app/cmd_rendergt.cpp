@@ -1,0 +1,43 @@
+// `c3reg rendergt CONFIG.yaml [--transform FILE] [--out DIR]`: C3VD-format ground truth for every frame.
+#include <iostream>
+
+#include "c3reg/gt/rendergt.h"
+#include "c3reg/progress.h"
+#include "commands.h"
+
+namespace c3reg_app {
+
+void add_rendergt_command(CLI::App& app, Action* action) {
+  auto* cmd = app.add_subcommand(
+      "rendergt", "Render ground truth for every frame in C3VD's format (depth, normals, flow, occlusion, poses, coverage)");
+  struct Args {
+    std::string config;
+    std::vector<std::string> sets;
+    c3reg::gt::RenderGtOptions options;
+    bool quiet = false;
+  };
+  auto args = std::make_shared<Args>();
+  cmd->add_option("config", args->config, "Sequence config (YAML)")->required();
+  cmd->add_option("--transform", args->options.transform_path,
+                  "result.yaml of a registration, or gt.yaml of a synthetic sequence (default: the config's "
+                  "sequence.initial_transform)");
+  cmd->add_option("--out", args->options.out_dir, "Output folder (default: <config folder>/rendergt)");
+  cmd->add_option("--set", args->sets, "Override a config value, e.g. --set threads=2 (repeatable)");
+  cmd->add_flag("--exr", args->options.exr, "Also write depth (mm), normals and flow (px) as lossless OpenEXR");
+  cmd->add_flag("--overwrite", args->options.overwrite,
+                "Render every frame again (default: resume, keeping the frames an earlier run finished)");
+  cmd->add_flag("--quiet", args->quiet, "No progress bar");
+  cmd->callback([action, args]() {
+    *action = [args]() {
+      c3reg::Config config = c3reg::Config::load(args->config, args->sets);
+      c3reg::Registry& registry = loaded_registry(c3reg::config_plugin_paths(config));
+      c3reg::RunConfig run = c3reg::resolve_run_config(std::move(config), registry);
+      args->options.progress = !args->quiet;
+      args->options.progress_terminal = c3reg::stderr_is_terminal();
+      c3reg::gt::run_rendergt(run, registry, args->options, args->options.progress_terminal ? std::cerr : std::cout);
+      return 0;
+    };
+  });
+}
+
+}  // namespace c3reg_app
