@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Speed benchmarks (never asserted as tests): one keyframe evaluation (render + edges + loss) at full and working
-# resolution on a phantom of about 10^6 triangles, and a whole registration of a moderate synthetic sequence.
+# resolution on a phantom of about 10^6 triangles, ground-truth frames per second (rendergt.sh), and a whole
+# registration of a moderate synthetic sequence.
 # Prints each figure with the machine. Usage: benchmarks/run.sh [BUILD_DIR]
 set -euo pipefail
 BUILD=${1:-build}
@@ -15,6 +16,7 @@ for scale in 1 0.5 0.25 0.125; do
   echo "== keyframe evaluation, scale $scale"
   "$C3REG" bench keyframe --mesh "$WORK/phantom_1M.obj" --scale "$scale" --repetitions 15
 done
+"$(dirname "$0")/rendergt.sh" "$BUILD" | grep -v "^== machine\|^== c3reg"
 echo "== whole registration (moderate sequence, 1350x1080, default config)"
 [ -f "$WORK/phantom.obj" ] || "$C3REG" synth phantom --out "$WORK/phantom.obj" --seed 2
 [ -f "$WORK/sequence/gt.yaml" ] || "$C3REG" synth sequence --mesh "$WORK/phantom.obj" --trajectory moderate \

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The main job on a fresh machine: a procedural phantom, a moderate synthetic sequence with a hidden ground truth,
-# registration from the perturbed start, and the error before and after (the paper's equation 8).
+# registration from the perturbed start, the error before and after (the paper's equation 8), and the dataset
+# step: C3VD-format ground truth for every frame at the registered transform.
 set -euo pipefail
 BUILD=${BUILD:-build}
 OUT=${OUT:-demo-out}
@@ -15,4 +16,8 @@ start=$(date +%s)
 echo
 echo "== error against the hidden ground truth (before = initial transform, after = registered) =="
 "$C3REG" evaluate "$OUT/registration/result.yaml" --gt "$OUT/sequence/gt.yaml" --initial
-echo "demo took $(( $(date +%s) - start )) s on $(nproc) cores; overlays in $OUT/registration/overlays/"
+echo
+echo "== ground truth for every frame at the registered transform =="
+"$C3REG" rendergt "$OUT/sequence/config.yaml" --transform "$OUT/registration/result.yaml" --out "$OUT/rendergt" \
+  --overwrite
+echo "demo took $(( $(date +%s) - start )) s on $(nproc) cores; overlays in $OUT/registration/overlays/, ground truth in $OUT/rendergt/"

@@ -18,7 +18,7 @@ constexpr double kCodeMax = 65535.0;
 uint16_t to_code(double v, double lo, double hi, uint16_t fallback) {
   if (!std::isfinite(v)) return fallback;
   const double code = (std::clamp(v, lo, hi) - lo) / (hi - lo) * kCodeMax;
-  return static_cast<uint16_t>(std::lround(code));
+  return static_cast<uint16_t>(code + 0.5);  // code >= 0: rounds half up, as lround, without its call
 }
 
 float from_code(uint16_t code, double lo, double hi) {

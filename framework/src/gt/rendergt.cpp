@@ -249,18 +249,20 @@ RenderGtReport run_rendergt(const RunConfig& run, const Registry& registry, cons
   // Frames are rendered in batches, parallel over frames (each render then runs on its own thread): phase A renders
   // (a frame already written only its depth and faces, for the coverage and its successor's flow), phase B computes
   // flow against the previous frame's depth and writes the files.
-  const int batch = std::max(2, 2 * threads);
+  const int batch = 4 * threads;  // frames per batch: enough that the wait for the slowest frame is rare
   CoverageMap coverage(mesh.faces.size(), options.coverage_max_depth_mm);
-  RenderResult previous;  // the last frame of the previous batch
+  // Buffers are reused from batch to batch: fresh 50 MB frames would cost a page fault per 4 kB.
+  std::vector<RenderResult> renders(batch);
+  std::vector<cv::Mat> occlusion(batch);
+  cv::Mat previous_depth;  // of the last frame of the previous batch
   Progress progress(log, to_render, "frames", options.progress_terminal);
   std::mutex progress_mutex;
   for (int b0 = 0; b0 < num_frames; b0 += batch) {
     const int n = std::min(batch, num_frames - b0);
-    std::vector<RenderResult> renders(n);
-    std::vector<cv::Mat> occlusion(n);
     parallel_for(n, threads, [&](int j) {
       const int f = b0 + j;
-      renderer->render(rays, T_model_camera[f], done[f] ? (kRenderDepth | kRenderPrimitive) : kRenderAll, &renders[j]);
+      const unsigned outputs = kRenderDepth | kRenderPrimitive | (done[f] ? 0u : kRenderNormals | kRenderShading);
+      renderer->render(rays, T_model_camera[f], outputs, &renders[j]);
       if (!done[f]) renderer->render_occlusion(rays, T_model_camera[f], options.occlusion_range_mm, &occlusion[j]);
     });
     for (int j = 0; j < n; ++j) coverage.add_frame(renders[j].primitive_id, renders[j].depth_mm);
@@ -269,7 +271,7 @@ RenderGtReport run_rendergt(const RunConfig& run, const Registry& registry, cons
       if (done[f]) return;
       cv::Mat flow;
       if (f > 0) {
-        const cv::Mat& depth_previous = j > 0 ? renders[j - 1].depth_mm : previous.depth_mm;
+        const cv::Mat& depth_previous = j > 0 ? renders[j - 1].depth_mm : previous_depth;
         flow = optical_flow_to_previous(*camera, rays, renders[j].depth_mm,
                                         T_model_camera[f - 1].inverse() * T_model_camera[f], depth_previous);
       }
@@ -279,7 +281,7 @@ RenderGtReport run_rendergt(const RunConfig& run, const Registry& registry, cons
         progress.advance();
       }
     });
-    previous = std::move(renders[n - 1]);
+    renders[n - 1].depth_mm.copyTo(previous_depth);
   }
   if (options.progress) progress.finish();
 
