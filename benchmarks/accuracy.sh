@@ -7,12 +7,11 @@ set -euo pipefail
 BUILD=${1:-build}
 shift || true
 SEEDS=${*:-1 2 3 4 5}
-C3REG="$BUILD/bin/c3reg"
 WORK=${ACCURACY_WORK:-$BUILD/accuracy-data}
+source "$(dirname "$0")/common.sh"
 TRAJECTORY=${TRAJECTORY:-moderate}
 FRAMES=${FRAMES:-100}
-mkdir -p "$WORK"
-echo "machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'); $("$C3REG" --version); $(date -u +%Y-%m-%dT%H:%M:%SZ)"
+bench_header
 echo "trajectory $TRAJECTORY, $FRAMES frames, default registration config written by c3reg synth sequence"
 printf "%-5s %10s %10s %10s %10s %8s %8s\n" seed rot0_deg trans0_mm rot_deg trans_mm evals wall_s
 rows=()

@@ -5,18 +5,16 @@
 # Prints each figure with the machine. Usage: benchmarks/run.sh [BUILD_DIR]
 set -euo pipefail
 BUILD=${1:-build}
-C3REG="$BUILD/bin/c3reg"
 WORK=${BENCH_WORK:-$BUILD/bench-data}
-mkdir -p "$WORK"
-echo "== machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'), $(date -u +%Y-%m-%dT%H:%M:%SZ)"
-echo "== c3reg: $("$C3REG" --version)"
+source "$(dirname "$0")/common.sh"
+bench_header
 # 450 mm of our phantom is about 10^6 triangles (the size the issue's speed target names).
 [ -f "$WORK/phantom_1M.obj" ] || "$C3REG" synth phantom --out "$WORK/phantom_1M.obj" --seed 1 --length 450
 for scale in 1 0.5 0.25 0.125; do
   echo "== keyframe evaluation, scale $scale"
   "$C3REG" bench keyframe --mesh "$WORK/phantom_1M.obj" --scale "$scale" --repetitions 15
 done
-"$(dirname "$0")/rendergt.sh" "$BUILD" | grep -v "^== machine\|^== c3reg"
+BENCH_HEADER=no "$(dirname "$0")/rendergt.sh" "$BUILD"
 echo "== whole registration (moderate sequence, 1350x1080, default config)"
 [ -f "$WORK/phantom.obj" ] || "$C3REG" synth phantom --out "$WORK/phantom.obj" --seed 2
 [ -f "$WORK/sequence/gt.yaml" ] || "$C3REG" synth sequence --mesh "$WORK/phantom.obj" --trajectory moderate \

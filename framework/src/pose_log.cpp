@@ -2,12 +2,8 @@
 #include "c3reg/pose_log.h"
 
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
-#include <fstream>
-#include <sstream>
 
 #include "c3reg/atomic_file.h"
 #include "c3reg/error.h"
@@ -22,37 +18,21 @@ constexpr int kValuesPerLine = 17;  // time + 16 matrix entries
 }  // namespace
 
 PoseLog::PoseLog(const std::string& path) : path_(path) {
-  std::ifstream in(path);
-  if (!in) fail_at(path, 0, "cannot open the pose log (missing or unreadable)");
-  std::string line;
-  int line_number = 0;
   int previous_line = 0;
-  while (std::getline(in, line)) {
-    ++line_number;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    const auto first = line.find_first_not_of(" \t");
-    if (first == std::string::npos || line[first] == '#') continue;
-
-    const std::vector<std::string> tokens = split_values(line);
-    if (tokens.size() != kValuesPerLine)
-      fail_at(path, line_number,
-              "expected 17 values (time + 16 matrix entries), found " + std::to_string(tokens.size()));
-    double values[kValuesPerLine];
-    for (int k = 0; k < kValuesPerLine; ++k)
-      if (!parse_double(tokens[k], &values[k]))
-        fail_at(path, line_number, "value " + std::to_string(k + 1) + " of 17 ('" + tokens[k] + "') is not a number");
-
-    const double time_s = values[0];
-    if (!times_s_.empty() && !(time_s > times_s_.back()))
-      fail_at(path, line_number,
-              "time " + number_text(time_s, 17) + " s is not after the previous sample's " + number_text(times_s_.back(), 17) +
-                  " s (line " + std::to_string(previous_line) + "); timestamps must increase");
-    const std::vector<double> matrix(values + 1, values + kValuesPerLine);
-    poses_.push_back(isometry_from_column_major(matrix, located(path, line_number, "pose matrix (column-major)")));
-    times_s_.push_back(time_s);
-    previous_line = line_number;
-  }
-  if (in.bad()) fail_at(path, 0, "read error in the pose log");
+  read_number_lines(path, "pose log", kValuesPerLine, "time + 16 matrix entries",
+                    [&](int line_number, const std::vector<double>& values) {
+                      const double time_s = values[0];
+                      if (!times_s_.empty() && !(time_s > times_s_.back()))
+                        fail_at(path, line_number,
+                                "time " + number_text(time_s, 17) + " s is not after the previous sample's " +
+                                    number_text(times_s_.back(), 17) + " s (line " + std::to_string(previous_line) +
+                                    "); timestamps must increase");
+                      const std::vector<double> matrix(values.begin() + 1, values.end());
+                      poses_.push_back(isometry_from_column_major(
+                          matrix, located(path, line_number, "pose matrix (column-major)")));
+                      times_s_.push_back(time_s);
+                      previous_line = line_number;
+                    });
   if (times_s_.empty()) fail_at(path, 0, "the pose log holds no sample (expected lines 'time,16 matrix values')");
 }
 

@@ -16,6 +16,7 @@ namespace c3reg {
 namespace {
 
 constexpr float kTnearMm = 1e-4f;  // rays start at the camera; only self-hits at t ~ 0 are excluded
+constexpr float kNoLimitMm = std::numeric_limits<float>::infinity();
 // Unit of parallel work, a multiple of every packet block; 4x4 to 32x16 tiles all traced within 5% of each other.
 constexpr int kTileWidthPx = 16, kTileHeightPx = 16;
 
@@ -91,6 +92,24 @@ using Packet4 = Packet<4, RTCRayHit4, rtcIntersect4, 2, 2>;
 using Packet8 = Packet<8, RTCRayHit8, rtcIntersect8, 4, 2>;
 using Packet16 = Packet<16, RTCRayHit16, rtcIntersect16, 4, 4>;
 
+// Lane k of a packet as a ray from the camera origin along `dir_model`, up to tfar_mm, with no hit yet.
+template <class RayHit>
+inline void start_lane(RayHit* rh, int k, const Pose& pose, const Eigen::Vector3f& dir_model, float tfar_mm) {
+  rh->ray.tnear[k] = kTnearMm;
+  rh->ray.tfar[k] = tfar_mm;
+  rh->ray.time[k] = 0.f;
+  rh->ray.mask[k] = ~0u;
+  rh->ray.id[k] = k;
+  rh->ray.flags[k] = 0;
+  rh->ray.org_x[k] = pose.camera_origin_model_mm.x();
+  rh->ray.org_y[k] = pose.camera_origin_model_mm.y();
+  rh->ray.org_z[k] = pose.camera_origin_model_mm.z();
+  rh->ray.dir_x[k] = dir_model.x();
+  rh->ray.dir_y[k] = dir_model.y();
+  rh->ray.dir_z[k] = dir_model.z();
+  rh->hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+}
+
 // Square-ish blocks of N pixels keep a packet's rays close together, so they share most BVH nodes.
 template <class P>
 void trace_tile_packets(RTCScene scene, const RayTable& rays, const Pose& pose, const Outputs& out, Tile tile) {
@@ -107,27 +126,13 @@ void trace_tile_packets(RTCScene scene, const RayTable& rays, const Pose& pose, 
         const int u = bx + k % P::kBlockW, v = by + k / P::kBlockW;
         valid[k] = 0;
         pixel[k] = 0;
-        rh.ray.tnear[k] = kTnearMm;
-        rh.ray.tfar[k] = std::numeric_limits<float>::infinity();
-        rh.ray.time[k] = 0.f;
-        rh.ray.mask[k] = ~0u;
-        rh.ray.id[k] = k;
-        rh.ray.flags[k] = 0;
-        rh.ray.org_x[k] = pose.camera_origin_model_mm.x();
-        rh.ray.org_y[k] = pose.camera_origin_model_mm.y();
-        rh.ray.org_z[k] = pose.camera_origin_model_mm.z();
-        rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
-        if (u >= tile.x1 || v >= tile.y1) {
-          rh.ray.dir_x[k] = rh.ray.dir_y[k] = 0.f;
-          rh.ray.dir_z[k] = 1.f;
+        if (u >= tile.x1 || v >= tile.y1) {  // past the image's edge: an idle lane with a valid direction
+          start_lane(&rh, k, pose, Eigen::Vector3f::UnitZ(), kNoLimitMm);
           continue;
         }
         const std::size_t i = rays.index(u, v);
         pixel[k] = i;
-        const Eigen::Vector3f dir_model = pose.R_model_camera * rays.ray_camera[i];
-        rh.ray.dir_x[k] = dir_model.x();
-        rh.ray.dir_y[k] = dir_model.y();
-        rh.ray.dir_z[k] = dir_model.z();
+        start_lane(&rh, k, pose, pose.R_model_camera * rays.ray_camera[i], kNoLimitMm);
         if (rays.active[i]) {
           valid[k] = -1;
           ++valid_count;
@@ -181,26 +186,13 @@ void occlusion_tile_packets(RTCScene scene, const RayTable& rays, const Pose& po
         const int u = bx + k % P::kBlockW, v = by + k / P::kBlockW;
         valid[k] = 0;
         first_side[k] = 0;
-        rh.ray.tnear[k] = kTnearMm;
-        rh.ray.tfar[k] = max_distance_mm;
-        rh.ray.time[k] = 0.f;
-        rh.ray.mask[k] = ~0u;
-        rh.ray.id[k] = k;
-        rh.ray.flags[k] = 0;
-        rh.ray.org_x[k] = pose.camera_origin_model_mm.x();
-        rh.ray.org_y[k] = pose.camera_origin_model_mm.y();
-        rh.ray.org_z[k] = pose.camera_origin_model_mm.z();
-        rh.ray.dir_x[k] = rh.ray.dir_y[k] = 0.f;
-        rh.ray.dir_z[k] = 1.f;
-        if (u >= tile.x1 || v >= tile.y1) continue;
-        const std::size_t i = rays.index(u, v);
+        const bool inside = u < tile.x1 && v < tile.y1;
+        const std::size_t i = inside ? rays.index(u, v) : 0;
         pixel[k] = i;
-        if (!rays.active[i]) continue;
         // The table's directions are unit: t is the distance from the camera origin, which the range is measured in.
-        const Eigen::Vector3f dir_model = pose.R_model_camera * rays.ray_camera[i];
-        rh.ray.dir_x[k] = dir_model.x();
-        rh.ray.dir_y[k] = dir_model.y();
-        rh.ray.dir_z[k] = dir_model.z();
+        start_lane(&rh, k, pose, inside ? Eigen::Vector3f(pose.R_model_camera * rays.ray_camera[i]) : Eigen::Vector3f::UnitZ(),
+                   max_distance_mm);
+        if (!inside || !rays.active[i]) continue;
         valid[k] = -1;
         ++live;
       }
