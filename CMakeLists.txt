@@ -30,7 +30,6 @@ find_package(Threads REQUIRED)
 
 # Plugins land here in the build tree; the loader searches it by default.
 set(C3REG_PLUGIN_DIR ${CMAKE_BINARY_DIR}/plugins)
-set(C3REG_INSTALL_PLUGIN_DIR ${CMAKE_INSTALL_PREFIX}/lib/c3reg/plugins)
 
 # c3reg_add_plugin(NAME <name> [ALGORITHM <sources>] ADAPTER <sources> [LIBS <libs>])
 # The algorithm sources become a static library c3reg_<name>_algo (linked by the tests, knows nothing of YAML or
@@ -47,7 +46,8 @@ function(c3reg_add_plugin)
   add_library(c3reg_${P_NAME} MODULE ${P_ADAPTER})
   target_link_libraries(c3reg_${P_NAME} PRIVATE ${module_libs})
   set_target_properties(c3reg_${P_NAME} PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${C3REG_PLUGIN_DIR}
-                                                    CXX_VISIBILITY_PRESET hidden)
+                                                    CXX_VISIBILITY_PRESET hidden
+                                                    INSTALL_RPATH "$ORIGIN/../..")  # lib/c3reg/plugins -> lib
   install(TARGETS c3reg_${P_NAME} LIBRARY DESTINATION lib/c3reg/plugins)
   set_property(GLOBAL APPEND PROPERTY C3REG_PLUGINS c3reg_${P_NAME})
 endfunction()
@@ -59,3 +59,12 @@ if(C3REG_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 add_subdirectory(benchmarks)
+
+# The CMake package of the SDK: find_package(c3reg) gives c3reg::core and c3reg_add_plugin(NAME SOURCES ...).
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/c3regConfig.cmake.in ${CMAKE_BINARY_DIR}/c3regConfig.cmake
+                              INSTALL_DESTINATION lib/cmake/c3reg)
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/c3regConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(EXPORT c3regTargets NAMESPACE c3reg:: DESTINATION lib/cmake/c3reg)
+install(FILES ${CMAKE_BINARY_DIR}/c3regConfig.cmake ${CMAKE_BINARY_DIR}/c3regConfigVersion.cmake
+              cmake/c3regPlugin.cmake DESTINATION lib/cmake/c3reg)

@@ -18,13 +18,18 @@ target_include_directories(c3reg_core PUBLIC
 target_link_libraries(c3reg_core PUBLIC Eigen3::Eigen ${OpenCV_LIBS} yaml-cpp OpenMP::OpenMP_CXX Threads::Threads
                                  PRIVATE tinyobjloader::tinyobjloader OpenEXR::OpenEXR ${CMAKE_DL_LIBS})
 target_compile_definitions(c3reg_core PRIVATE
-  C3REG_BUILD_PLUGIN_DIR="${C3REG_PLUGIN_DIR}" C3REG_INSTALL_PLUGIN_DIR="${C3REG_INSTALL_PLUGIN_DIR}"
+  C3REG_BUILD_PLUGIN_DIR="${C3REG_PLUGIN_DIR}"
   C3REG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-install(TARGETS c3reg_core LIBRARY DESTINATION lib)
+# The SDK: headers (with the generated version.h), the library as the imported target c3reg::core, and the CMake
+# package (cmake/) that third-party plugins find with find_package(c3reg).
+set_target_properties(c3reg_core PROPERTIES EXPORT_NAME core)
+install(TARGETS c3reg_core EXPORT c3regTargets LIBRARY DESTINATION lib)
 install(DIRECTORY include/c3reg DESTINATION include)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/generated/c3reg/version.h DESTINATION include/c3reg)
 
 file(GLOB C3REG_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cpp)
 add_executable(c3reg ${C3REG_APP_SOURCES})
 target_link_libraries(c3reg PRIVATE c3reg_core CLI11::CLI11)
-set_target_properties(c3reg PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set_target_properties(c3reg PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin
+                                       INSTALL_RPATH "$ORIGIN/../lib")  # a prefix may be moved
 install(TARGETS c3reg RUNTIME DESTINATION bin)

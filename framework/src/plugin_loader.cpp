@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 
 #include <algorithm>
+#include <climits>
 #include <cstdlib>
 #include <cstring>
 
@@ -12,9 +13,6 @@
 
 #ifndef C3REG_BUILD_PLUGIN_DIR
 #define C3REG_BUILD_PLUGIN_DIR ""
-#endif
-#ifndef C3REG_INSTALL_PLUGIN_DIR
-#define C3REG_INSTALL_PLUGIN_DIR ""
 #endif
 
 namespace c3reg {
@@ -64,10 +62,21 @@ std::vector<std::string> search_dirs(const std::vector<std::string>& extra_dirs)
 }  // namespace
 
 std::vector<std::string> default_plugin_dirs() {
-  // The build tree's folder serves a developer's build; the install folder serves `cmake --install`. Only the first
-  // that exists is used, so an installed copy never shadows (or duplicates) the freshly built plugins.
-  for (const char* d : {C3REG_BUILD_PLUGIN_DIR, C3REG_INSTALL_PLUGIN_DIR})
-    if (*d && is_dir(d)) return {d};
+  // An installed libc3reg_core.so finds its plugins beside itself, in <libdir>/c3reg/plugins, wherever the prefix
+  // was put (`cmake --install --prefix` may differ from the configured one); the library of a build tree has no
+  // such folder and uses the build tree's. Only one of the two is used, so the copies never duplicate each other.
+  Dl_info self{};
+  if (dladdr(reinterpret_cast<void*>(&default_plugin_dirs), &self) && self.dli_fname) {
+    std::string lib = self.dli_fname;
+    const auto slash = lib.find_last_of('/');
+    const std::string installed = (slash == std::string::npos ? "." : lib.substr(0, slash)) + "/c3reg/plugins";
+    if (is_dir(installed)) {
+      char resolved[PATH_MAX];  // "prefix/bin/../lib/..." (found through the program's RPATH) reads as prefix/lib/...
+      return {realpath(installed.c_str(), resolved) ? std::string(resolved) : installed};
+    }
+  }
+  const char* build = C3REG_BUILD_PLUGIN_DIR;
+  if (*build && is_dir(build)) return {build};
   return {};
 }
 

@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 #include <cstddef>
 #include <cstdint>
+#include <cstdio>  // C3REG_DEFINE_PLUGIN writes its error with snprintf
 #include <functional>
 #include <map>
 #include <memory>
@@ -98,14 +99,15 @@ class Registry {
 Params default_params(const ComponentInfo& info);
 Params default_params(const ComponentInfo& info, const YAML::Node& values);
 
-// Loads every lib*.so in the folders, in order: the build tree's plugin folder, then `extra_dirs` (the config's
-// plugin_paths), then each folder of $C3REG_PLUGIN_PATH (colon-separated). A folder that does not exist is skipped;
+// Loads every lib*.so in the folders, in order: the default folder (see default_plugin_dirs), then `extra_dirs`
+// (the config's plugin_paths), then each folder of $C3REG_PLUGIN_PATH (colon-separated). A folder that does not exist is skipped;
 // a library without the entry point, with another ABI or build signature, or whose registration fails, is an
 // Error naming the file, the symbol or both versions, and every folder searched.
 void load_plugins(Registry* registry, const std::vector<std::string>& extra_dirs);
 // Loads one library (for tests of the loader).
 void load_plugin_library(Registry* registry, const std::string& path);
-// The default folders (build tree's plugin folder and the installed one), for messages and `c3reg plugins`.
+// The default folder: <libdir>/c3reg/plugins beside an installed libc3reg_core.so, else the build tree's plugin
+// folder. For messages and `c3reg plugins`.
 std::vector<std::string> default_plugin_dirs();
 
 }  // namespace c3reg
