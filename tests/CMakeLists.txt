@@ -13,6 +13,7 @@ endforeach()
 target_link_libraries(c3reg_tests PRIVATE c3reg_core ${algo_libs} Catch2::Catch2)
 target_compile_definitions(c3reg_tests PRIVATE C3REG_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                C3REG_BINARY_DIR="${CMAKE_BINARY_DIR}"
+                                               C3REG_CMAKE_COMMAND="${CMAKE_COMMAND}"
                                                C3REG_PLUGIN_DIR="${C3REG_PLUGIN_DIR}")
 # Tests that load plugins or run the program need them built first.
 add_dependencies(c3reg_tests c3reg ${plugin_targets})

@@ -51,17 +51,21 @@ struct RunResult {
   std::string output;  // stdout and stderr
 };
 
-// Runs the built c3reg program with `args` (shell words) and captures its output.
-inline RunResult run_c3reg(const std::string& args) {
-  std::string cmd = std::string(C3REG_BINARY_DIR) + "/bin/c3reg " + args + " 2>&1";
+// Runs a shell command and captures its output (stdout and stderr).
+inline RunResult run_shell(const std::string& command) {
   RunResult r{-1, ""};
-  FILE* pipe = popen(cmd.c_str(), "r");
+  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
   if (!pipe) return r;
   std::array<char, 4096> buf;
   while (std::size_t n = std::fread(buf.data(), 1, buf.size(), pipe)) r.output.append(buf.data(), n);
   int status = pclose(pipe);
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return r;
+}
+
+// Runs the built c3reg program with `args` (shell words) and captures its output.
+inline RunResult run_c3reg(const std::string& args) {
+  return run_shell(std::string(C3REG_BINARY_DIR) + "/bin/c3reg " + args);
 }
 
 }  // namespace c3reg_test

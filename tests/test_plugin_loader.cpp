@@ -3,6 +3,7 @@
 #include <cstdlib>
 
 #include "c3reg/error.h"
+#include "c3reg/conformance.h"
 #include "c3reg/plugin.h"
 
 using Catch::Matchers::Contains;
@@ -23,18 +24,19 @@ TEST_CASE("the bundled plugins load and each kind has its first components") {
   CHECK(registry.find(c3reg::ComponentKind::Optimizer, "cmaes"));
 }
 
-TEST_CASE("every registered component conforms: documented, defaults valid, can be made") {
+TEST_CASE("every registered component conforms: documented, defaults valid, can be made, passes its kind's checks") {
   c3reg::Registry registry;
   c3reg::load_plugins(&registry, {});
+  int checked = 0;
   for (auto kind : {c3reg::ComponentKind::Camera, c3reg::ComponentKind::Renderer, c3reg::ComponentKind::DepthEstimator,
                     c3reg::ComponentKind::Loss, c3reg::ComponentKind::Optimizer}) {
     for (const auto* info : registry.list(kind)) {
-      INFO(c3reg::kind_name(kind) << " " << info->name);
-      CHECK_FALSE(info->doc.empty());
-      for (const auto& spec : info->params) CHECK_FALSE(spec.doc.empty());
-      CHECK(info->create(c3reg::default_params(*info)) != nullptr);  // throws if a default does not validate
+      const std::vector<std::string> problems = c3reg::conformance::check_component(*info);
+      for (const auto& p : problems) FAIL_CHECK(p);
+      ++checked;
     }
   }
+  CHECK(checked >= 7);
 }
 
 TEST_CASE("a plugin built for another ABI is refused with the file and both versions") {

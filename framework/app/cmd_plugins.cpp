@@ -1,6 +1,7 @@
 // `c3reg plugins`: every loaded component by kind, with its parameters, and the framework's own config sections.
 #include <iostream>
 
+#include "c3reg/conformance.h"
 #include "c3reg/run_config.h"
 #include "commands.h"
 
@@ -14,15 +15,40 @@ void print_params(const std::vector<c3reg::ParamSpec>& params) {
               << "\n        " << p.doc << "\n";
   }
 }
+constexpr c3reg::ComponentKind kKinds[] = {c3reg::ComponentKind::Camera, c3reg::ComponentKind::Renderer,
+                                           c3reg::ComponentKind::DepthEstimator, c3reg::ComponentKind::Loss,
+                                           c3reg::ComponentKind::Optimizer};
+
+int check_components(const c3reg::Registry& registry) {
+  int failed = 0, passed = 0;
+  for (auto kind : kKinds)
+    for (const auto* info : registry.list(kind)) {
+      const std::vector<std::string> problems = c3reg::conformance::check_component(*info);
+      if (problems.empty()) {
+        ++passed;
+        std::cout << "ok    " << c3reg::kind_name(kind) << " " << info->name << "  (" << info->library << ")\n";
+      } else {
+        ++failed;
+        for (const auto& p : problems) std::cout << "FAIL  " << p << "\n";
+      }
+    }
+  std::cout << passed << " components conform, " << failed << " do not\n";
+  return failed == 0 ? 0 : 1;
+}
+
 }  // namespace
 
 void add_plugins_command(CLI::App& app, Action* action) {
   auto* cmd = app.add_subcommand("plugins", "List the loaded plugins' components and every config key with its default");
   auto paths = std::make_shared<std::vector<std::string>>();
+  auto check = std::make_shared<bool>(false);
   cmd->add_option("--plugin-path", *paths, "Extra plugin folder (repeatable)");
-  cmd->callback([action, paths]() {
-    *action = [paths]() {
+  cmd->add_flag("--check", *check,
+                "Run the conformance checks (c3reg/conformance.h) on every loaded component; exit 1 if one fails");
+  cmd->callback([action, paths, check]() {
+    *action = [paths, check]() {
       c3reg::Registry& registry = loaded_registry(*paths);
+      if (*check) return check_components(registry);
       std::cout << "Plugin folders: ";
       for (const auto& d : c3reg::default_plugin_dirs()) std::cout << d << " ";
       std::cout << "(+ plugin_paths of the config, + $C3REG_PLUGIN_PATH)\nLibraries loaded:\n";
@@ -34,9 +60,7 @@ void add_plugins_command(CLI::App& app, Action* action) {
       }
       std::cout << "  seed (int) = 1: seed of every random process (given to each component with a 'seed' key)\n"
                 << "  threads (int) = 0: threads, 0 = all cores\n  plugin_paths: extra plugin folders\n";
-      for (auto kind : {c3reg::ComponentKind::Camera, c3reg::ComponentKind::Renderer,
-                        c3reg::ComponentKind::DepthEstimator, c3reg::ComponentKind::Loss,
-                        c3reg::ComponentKind::Optimizer}) {
+      for (auto kind : kKinds) {
         std::cout << "\n" << c3reg::kind_name(kind) << ":\n";
         for (const auto* info : registry.list(kind)) {
           std::cout << "  " << info->name << "  (" << info->library << ")\n    " << info->doc << "\n";
