@@ -23,8 +23,9 @@ double median(std::vector<double> v) {
 }  // namespace
 
 void add_bench_commands(CLI::App& app, Action* action) {
-  auto* bench = app.add_subcommand("bench", "Speed measurements");
+  auto* bench = app.add_subcommand("bench", "Speed measurements, and comparing benchmark results");
   bench->require_subcommand(1);
+  add_bench_compare_command(*bench, action);
   auto* kf = bench->add_subcommand("keyframe", "Time one keyframe evaluation: render + edges + loss");
   struct Args {
     std::string mesh, centerline, loss = "edge_product";
@@ -89,6 +90,7 @@ void add_bench_commands(CLI::App& app, Action* action) {
                   camera->width_px(), camera->height_px(), a->scale, active);
       std::printf("keyframe_eval_ms: %.3f\nrender_ms: %.3f\nrays_per_second: %.3g\nrepetitions: %d (medians)\n", e, rm,
                   active / (rm / 1000.0), a->repetitions);
+      std::printf("triangles: %zu\nbvh_build_ms: %.1f\n", mesh.triangle_count(), build_ms);
       return 0;
     };
   });
