@@ -3,7 +3,7 @@ BUILD ?= build
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
 
-.PHONY: deps build test demo sanitize bench accuracy clean
+.PHONY: deps build test demo sanitize bench accuracy regression clean
 
 deps:
 	./scripts/install-deps.sh
@@ -32,3 +32,8 @@ clean:
 
 accuracy: build
 	./benchmarks/accuracy.sh $(BUILD)
+
+# The regression suite (about 10 min on 2 cores) against the baseline kept in the repo; fails on a regression.
+regression: build
+	./benchmarks/suite.sh $(BUILD) $(BUILD)/bench-results.json
+	$(BUILD)/bin/c3reg bench compare benchmarks/baseline/full.json $(BUILD)/bench-results.json

@@ -11,17 +11,19 @@ WORK=${ACCURACY_WORK:-$BUILD/accuracy-data}
 source "$(dirname "$0")/common.sh"
 TRAJECTORY=${TRAJECTORY:-moderate}
 FRAMES=${FRAMES:-100}
+SCALE=${SCALE:-1}  # image scale of the synthetic camera (1 = 1350x1080)
 bench_header
-echo "trajectory $TRAJECTORY, $FRAMES frames, default registration config written by c3reg synth sequence"
+echo "trajectory $TRAJECTORY, $FRAMES frames at scale $SCALE, default registration config written by c3reg synth sequence"
 printf "%-5s %10s %10s %10s %10s %8s %8s\n" seed rot0_deg trans0_mm rot_deg trans_mm evals wall_s
 rows=()
 for seed in $SEEDS; do
   d="$WORK/seed$seed"
+  seq="$d/sequence-$TRAJECTORY-${FRAMES}f-x$SCALE"  # cached per setting: a sequence made for another is never reused
   [ -f "$d/phantom.obj" ] || { mkdir -p "$d"; "$C3REG" synth phantom --out "$d/phantom.obj" --seed "$seed" > /dev/null; }
-  [ -f "$d/sequence/gt.yaml" ] || "$C3REG" synth sequence --mesh "$d/phantom.obj" --trajectory "$TRAJECTORY" \
-      --frames "$FRAMES" --seed "$seed" --out "$d/sequence" > /dev/null
-  "$C3REG" register "$d/sequence/config.yaml" --out "$d/registration" --overwrite --quiet > /dev/null
-  e=$("$C3REG" evaluate "$d/registration/result.yaml" --gt "$d/sequence/gt.yaml" --initial)
+  [ -f "$seq/gt.yaml" ] || "$C3REG" synth sequence --mesh "$d/phantom.obj" --trajectory "$TRAJECTORY" \
+      --frames "$FRAMES" --scale "$SCALE" --seed "$seed" --out "$seq" > /dev/null
+  "$C3REG" register "$seq/config.yaml" --out "$d/registration" --overwrite --quiet > /dev/null
+  e=$("$C3REG" evaluate "$d/registration/result.yaml" --gt "$seq/gt.yaml" --initial)
   val() { echo "$e" | awk -v k="$1:" '$1 == k {print $2}'; }
   evals=$(awk '/^evaluations:/ {print $2}' "$d/registration/result.yaml")
   wall=$(awk '/^wall_time_s:/ {printf "%.1f", $2}' "$d/registration/result.yaml")
