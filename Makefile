@@ -33,7 +33,7 @@ clean:
 accuracy: build
 	./benchmarks/accuracy.sh $(BUILD)
 
-# The regression suite (about 10 min on 2 cores) against the baseline kept in the repo; fails on a regression.
+# The regression suite (12 min on 2 cores) against the baseline kept in the repo; fails on a regression.
 regression: build
 	./benchmarks/suite.sh $(BUILD) $(BUILD)/bench-results.json
 	$(BUILD)/bin/c3reg bench compare benchmarks/baseline/full.json $(BUILD)/bench-results.json

@@ -4,9 +4,9 @@
 # BVH build time, with the mesh's triangle count and the machine's cores), written to one JSON file that
 # `c3reg bench compare OLD.json NEW.json` compares. Never a test: run it on a quiet machine.
 # Usage: benchmarks/suite.sh [BUILD_DIR] [OUT.json] [--quick]
-#   full  (about 10 min on 2 cores): 3 moderate sequences of 100 frames at 1350x1080, keyframes at scales 1 and 1/8,
+#   full  (12 min on 2 cores): 3 moderate sequences of 100 frames at 1350x1080, keyframes at scales 1 and 1/8,
 #         rendergt on 60 frames of a 10^6-triangle phantom;
-#   quick (about 4 min): the first of those sequences only, 5 keyframe repetitions, rendergt on 10 frames.
+#   quick (5 min): the first of those sequences only, 5 keyframe repetitions, rendergt on 10 frames.
 #         (Lower resolutions make poor canaries: at 1/2 scale the roll about the lumen is barely constrained.)
 #   Compare like with like: bench compare refuses two profiles.
 set -euo pipefail
