@@ -9,6 +9,7 @@ packages=(
   libyaml-cpp-dev      # configs and results, with line numbers for errors
   libtinyobjloader-dev # Wavefront OBJ parsing
   libopenexr-dev       # lossless float ground truth (rendergt --exr)
+  libnlopt-dev         # the nlopt optimizer plugin (BOBYQA, Nelder-Mead, CRS, ...)
   libcli11-dev         # command-line parsing
   catch2               # the test suite
 )

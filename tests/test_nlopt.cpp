@@ -1,0 +1,77 @@
+// The nlopt optimizer: local and global algorithms reach a shifted 6-D quadratic's optimum inside the unit box,
+// the evaluation cap holds, and a name NLopt does not have is refused with the nearest one it has.
+#include <catch2/catch.hpp>
+
+#include "c3reg/config.h"
+#include "c3reg/error.h"
+#include "c3reg/plugin.h"
+#include "c3reg/run_config.h"
+#include "nlopt_optimizer.h"
+#include "test_fixture_sequence.h"
+#include "test_helpers.h"
+
+using Catch::Matchers::Contains;
+
+namespace {
+
+const Eigen::VectorXd& optimum() {
+  static const Eigen::VectorXd x = (Eigen::VectorXd(6) << 0.31, -0.22, 0.05, -0.47, 0.18, 0.6).finished();
+  return x;
+}
+
+c3reg::BatchObjective quadratic(long* calls) {
+  return [calls](const std::vector<Eigen::VectorXd>& xs) {
+    std::vector<double> v;
+    for (const auto& x : xs) {
+      ++*calls;
+      // Unequal curvatures, so the algorithm has to find each axis's scale.
+      const Eigen::VectorXd d = x - optimum();
+      v.push_back(d.cwiseProduct((Eigen::VectorXd(6) << 1, 2, 4, 1, 8, 0.5).finished()).dot(d));
+    }
+    return v;
+  };
+}
+
+}  // namespace
+
+TEST_CASE("nlopt: BOBYQA and CRS2 reach a shifted quadratic's optimum", "[nlopt][optimizer]") {
+  for (const char* algorithm : {"LN_BOBYQA", "LN_SBPLX", "GN_CRS2_LM"}) {
+    INFO(algorithm);
+    c3reg::NloptSettings s;
+    s.algorithm = algorithm;
+    s.max_evaluations = 20000;
+    s.xtol_rel = 1e-8;
+    s.ftol_rel = 0;
+    long calls = 0;
+    c3reg::NloptOptimizer optimizer(s);
+    const c3reg::OptimizerResult r = optimizer.minimize(quadratic(&calls), Eigen::VectorXd::Zero(6), {});
+    CHECK((r.best_x - optimum()).cwiseAbs().maxCoeff() < 1e-3);
+    CHECK(r.best_value < 1e-6);
+    CHECK(r.evaluations == calls);
+    CHECK(r.stop_reason != c3reg::StopReason::Failed);
+  }
+}
+
+TEST_CASE("nlopt: the evaluation cap holds and is reported as the stop reason", "[nlopt][optimizer]") {
+  c3reg::NloptSettings s;
+  s.algorithm = "LN_NELDERMEAD";
+  s.max_evaluations = 50;
+  s.xtol_rel = 0;
+  s.ftol_rel = 0;
+  long calls = 0;
+  c3reg::NloptOptimizer optimizer(s);
+  const c3reg::OptimizerResult r = optimizer.minimize(quadratic(&calls), Eigen::VectorXd::Zero(6), {});
+  CHECK(calls == 50);
+  CHECK(r.stop_reason == c3reg::StopReason::MaxEvaluations);
+  CHECK(r.best_value < optimum().squaredNorm());  // it did improve on the start
+}
+
+TEST_CASE("nlopt: an algorithm name NLopt does not have is refused with the nearest one", "[nlopt][bad_input]") {
+  const std::string seq = c3reg_test::small_sequence_dir();
+  const auto r = c3reg_test::run_c3reg("register " + seq + "/config.yaml --out " + c3reg_test::scratch_dir("nlopt") +
+                                       "/out --set optimizer=nlopt --set optimizer.algorithm=LN_BOBYQ" +
+                                       " --set registration.scales=[0.5]");
+  CHECK(r.exit_code != 0);
+  CHECK_THAT(r.output, Contains("LN_BOBYQ") && Contains("LN_BOBYQA"));
+  CHECK_THROWS_WITH(c3reg::NloptOptimizer(c3reg::NloptSettings{"LD_MMA"}), Contains("derivative-free"));
+}
