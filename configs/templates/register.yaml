@@ -52,7 +52,7 @@ renderer: embree
 depth_estimator:               # network depth written to depth/NNNN.png in C3VD's 16-bit encoding
   plugin: files
   folder: depth
-loss: edge_product             # the paper's proposed loss (or edge_ncc)
+loss: edge_product             # the paper's proposed loss (or edge_ncc, edge_l1, edge_l2, edge_dice, depth_l1, depth_l2, depth_ncc, depth_gc)
 optimizer:                     # one per scale; the first is the paper's CMA-ES
   - {plugin: cmaes, population: 100, sigma0: 0.1, tol_sigma: 0.01}
   - {plugin: cmaes, population: 24, sigma0: 0.3, tol_sigma: 0.005}
