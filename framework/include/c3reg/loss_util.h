@@ -68,6 +68,33 @@ struct ProductSum {
   }
 };
 
+// Sum of |a - b| and the pixel count (L1 losses).
+struct AbsDiffSum {
+  double n = 0, s = 0;
+  void add(float a, float b) {
+    n += 1;
+    s += std::abs(static_cast<double>(a) - b);
+  }
+  void merge(const AbsDiffSum& o) {
+    n += o.n;
+    s += o.s;
+  }
+};
+
+// Sum of (a - b)^2 and the pixel count (L2 losses).
+struct SquareDiffSum {
+  double n = 0, s = 0;
+  void add(float a, float b) {
+    const double d = static_cast<double>(a) - b;
+    n += 1;
+    s += d * d;
+  }
+  void merge(const SquareDiffSum& o) {
+    n += o.n;
+    s += o.s;
+  }
+};
+
 // First and second moments of a pair, for NCC.
 struct PairMoments {
   double n = 0, a = 0, b = 0, aa = 0, bb = 0, ab = 0;

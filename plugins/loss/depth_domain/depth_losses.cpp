@@ -7,35 +7,6 @@
 
 namespace c3reg {
 
-namespace {
-
-struct AbsSum {
-  double n = 0, s = 0;
-  void add(float a, float b) {
-    n += 1;
-    s += std::abs(static_cast<double>(a) - b);
-  }
-  void merge(const AbsSum& o) {
-    n += o.n;
-    s += o.s;
-  }
-};
-
-struct SquareSum {
-  double n = 0, s = 0;
-  void add(float a, float b) {
-    const double d = static_cast<double>(a) - b;
-    n += 1;
-    s += d * d;
-  }
-  void merge(const SquareSum& o) {
-    n += o.n;
-    s += o.s;
-  }
-};
-
-}  // namespace
-
 const cv::Mat& DepthLossBase::conditioned(const cv::Mat& depth_mm, int slot, const char* what) const {
   if (depth_mm.empty() || depth_mm.type() != CV_32FC1)
     throw Error(std::string(what) + ": depth_mm must be a computed CV_32F image");
@@ -55,7 +26,7 @@ double DepthL1Loss::cost(const KeyframeFeatures& rendered, const KeyframeFeature
   const cv::Mat& r = conditioned(rendered.depth_mm, 0, "depth_l1 (rendered)");
   const cv::Mat& t = conditioned(target.depth_mm, 1, "depth_l1 (target)");
   loss_util::check_pair(r, t, rendered.valid, target.valid, "depth_l1: depth_mm");
-  const AbsSum sum = loss_util::accumulate_valid<AbsSum>(r, t, rendered.valid, target.valid);
+  const auto sum = loss_util::accumulate_valid<loss_util::AbsDiffSum>(r, t, rendered.valid, target.valid);
   return sum.n > 0 ? sum.s / sum.n : no_hit_depth_mm_;  // nothing valid: as far off as it gets
 }
 
@@ -63,7 +34,7 @@ double DepthL2Loss::cost(const KeyframeFeatures& rendered, const KeyframeFeature
   const cv::Mat& r = conditioned(rendered.depth_mm, 0, "depth_l2 (rendered)");
   const cv::Mat& t = conditioned(target.depth_mm, 1, "depth_l2 (target)");
   loss_util::check_pair(r, t, rendered.valid, target.valid, "depth_l2: depth_mm");
-  const SquareSum sum = loss_util::accumulate_valid<SquareSum>(r, t, rendered.valid, target.valid);
+  const auto sum = loss_util::accumulate_valid<loss_util::SquareDiffSum>(r, t, rendered.valid, target.valid);
   return sum.n > 0 ? sum.s / sum.n : no_hit_depth_mm_ * no_hit_depth_mm_;
 }
 

@@ -5,48 +5,20 @@
 
 namespace c3reg {
 
-namespace {
-
-struct AbsDiff {
-  double n = 0, s = 0;
-  void add(float a, float b) {
-    n += 1;
-    s += std::abs(static_cast<double>(a) - b);
-  }
-  void merge(const AbsDiff& o) {
-    n += o.n;
-    s += o.s;
-  }
-};
-
-struct SquareDiff {
-  double n = 0, s = 0;
-  void add(float a, float b) {
-    const double d = static_cast<double>(a) - b;
-    n += 1;
-    s += d * d;
-  }
-  void merge(const SquareDiff& o) {
-    n += o.n;
-    s += o.s;
-  }
-};
-
-}  // namespace
-
 double EdgeL1Loss::cost(const KeyframeFeatures& rendered, const KeyframeFeatures& target) const {
   loss_util::check_pair(rendered.blurred_edges, target.blurred_edges, rendered.valid, target.valid,
                         "edge_l1: blurred_edges");
-  const AbsDiff sum = loss_util::accumulate_valid<AbsDiff>(rendered.blurred_edges, target.blurred_edges,
-                                                           rendered.valid, target.valid);
+  const auto sum = loss_util::accumulate_valid<loss_util::AbsDiffSum>(rendered.blurred_edges, target.blurred_edges,
+                                                                      rendered.valid, target.valid);
   return sum.n > 0 ? sum.s / sum.n : 0.0;
 }
 
 double EdgeL2Loss::cost(const KeyframeFeatures& rendered, const KeyframeFeatures& target) const {
   loss_util::check_pair(rendered.blurred_edges, target.blurred_edges, rendered.valid, target.valid,
                         "edge_l2: blurred_edges");
-  const SquareDiff sum = loss_util::accumulate_valid<SquareDiff>(rendered.blurred_edges, target.blurred_edges,
-                                                                 rendered.valid, target.valid);
+  const auto sum = loss_util::accumulate_valid<loss_util::SquareDiffSum>(rendered.blurred_edges,
+                                                                         target.blurred_edges, rendered.valid,
+                                                                         target.valid);
   return sum.n > 0 ? sum.s / sum.n : 0.0;
 }
 
