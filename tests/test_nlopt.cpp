@@ -1,6 +1,9 @@
 // The nlopt optimizer: local and global algorithms reach a shifted 6-D quadratic's optimum inside the unit box,
-// the evaluation cap holds, and a name NLopt does not have is refused with the nearest one it has.
+// the evaluation cap holds, a name NLopt does not have is refused with the nearest one it has, and an nlopt stage
+// after cmaes improves on it.
 #include <catch2/catch.hpp>
+
+#include <yaml-cpp/yaml.h>
 
 #include "c3reg/config.h"
 #include "c3reg/error.h"
@@ -74,4 +77,28 @@ TEST_CASE("nlopt: an algorithm name NLopt does not have is refused with the near
   CHECK(r.exit_code != 0);
   CHECK_THAT(r.output, Contains("LN_BOBYQ") && Contains("LN_BOBYQA"));
   CHECK_THROWS_WITH(c3reg::NloptOptimizer(c3reg::NloptSettings{"LD_MMA"}), Contains("derivative-free"));
+}
+
+TEST_CASE("stages: BOBYQA after CMA-ES lowers the loss CMA-ES alone reached (global, then local)", "[nlopt][optimizer]") {
+  // The same first stage in both runs (same seed, same scale, deterministic), then a local NLopt stage at that
+  // scale in the second: its start is the first stage's result, so it can only keep or lower the loss.
+  const std::string seq = c3reg_test::small_sequence_dir();
+  const std::string out = c3reg_test::scratch_dir("stages");
+  const std::string cmaes = "{plugin: cmaes, population: 16, max_generations: 15}";
+  auto run = [&](const std::string& name, const std::string& scales, const std::string& optimizer) {
+    const auto r = c3reg_test::run_c3reg("register " + seq + "/config.yaml --out " + out + "/" + name + " --quiet" +
+                                         " --set 'registration.scales=" + scales + "'" +
+                                         " --set 'optimizer=" + optimizer + "'");
+    INFO(r.output);
+    REQUIRE(r.exit_code == 0);
+    return YAML::LoadFile(out + "/" + name + "/result.yaml");
+  };
+  const YAML::Node one = run("one", "[0.5]", cmaes);
+  const YAML::Node two =
+      run("two", "[0.5, 0.5]", "[" + cmaes + ", {plugin: nlopt, algorithm: LN_BOBYQA, max_evaluations: 150}]");
+  REQUIRE(two["stages"].size() == 2);
+  CHECK(two["stages"][0]["best_loss"].as<double>() == one["stages"][0]["best_loss"].as<double>());
+  CHECK(two["stages"][1]["optimizer"].as<std::string>() == "nlopt");
+  CHECK(two["stages"][1]["evaluations"].as<long>() > 0);
+  CHECK(two["loss_final"].as<double>() < one["loss_final"].as<double>());
 }
