@@ -38,7 +38,7 @@ CoverageSummary summarize_coverage(const Mesh& mesh, const std::vector<uint8_t>&
 //   coverage_mesh.obj (+ .mtl, coverage_texture.png): the mesh, faces in their original order, each textured by
 //     C3VD's binary coverage texture (texel 1 = observed, light grey; texel 2 = unobserved, red) and with a
 //     material per label, so viewers that ignore textures colour it too;
-//   coverage_mesh.ply: binary PLY with per-face red/green/blue (MeshLab shows them as they are) and the label;
+//   coverage_mesh.ply: binary PLY with per-face red/green/blue (the standard face-colour properties) and the label;
 //   coverage.yaml: face and area counts and the observed fraction of the surface.
 void write_coverage(const Mesh& mesh, const std::vector<uint8_t>& observed, const std::string& dir,
                     const std::string& yaml_comment);
