@@ -201,4 +201,10 @@ YAML::Node params_to_yaml(const Params& params, const std::vector<ParamSpec>& sp
   return out;
 }
 
+std::string yaml_text(const YAML::Node& node) {
+  YAML::Emitter e;
+  e << node;
+  return std::string(e.c_str()) + "\n";
+}
+
 }  // namespace c3reg

@@ -56,4 +56,9 @@ Params resolve_component(const Config& config, const Registry& registry, Compone
 // YAML text of params as a mapping (for the resolved config written beside every result).
 YAML::Node params_to_yaml(const Params& params, const std::vector<ParamSpec>& specs);
 
+// A node as block YAML ending in a newline, for the files c3reg writes (configs, gt.yaml, records). Doubles put
+// into a Node already carry yaml-cpp's 17 significant digits (0.1 is written 0.10000000000000001), so every value
+// reads back exactly.
+std::string yaml_text(const YAML::Node& node);
+
 }  // namespace c3reg

@@ -8,6 +8,7 @@
 #include <cstring>
 
 #include "c3reg/atomic_file.h"
+#include "c3reg/config.h"
 #include "c3reg/error.h"
 #include "c3reg/image_io.h"
 
@@ -140,15 +141,15 @@ void write_coverage(const Mesh& mesh, const std::vector<uint8_t>& observed, cons
   write_obj(mesh, observed, dir);
   write_ply(mesh, observed, dir);
   const CoverageSummary s = summarize_coverage(mesh, observed);
-  YAML::Emitter y;
-  y << YAML::BeginMap << YAML::Key << "faces_total" << YAML::Value << s.faces_total << YAML::Key << "faces_observed"
-    << YAML::Value << s.faces_observed << YAML::Key << "area_total_mm2" << YAML::Value << s.area_total_mm2
-    << YAML::Key << "area_observed_mm2" << YAML::Value << s.area_observed_mm2 << YAML::Key
-    << "observed_fraction_area" << YAML::Value << s.observed_fraction_area() << YAML::Key
-    << "observed_fraction_faces" << YAML::Value
-    << (s.faces_total ? static_cast<double>(s.faces_observed) / s.faces_total : 0.0) << YAML::EndMap;
+  YAML::Node y;
+  y["faces_total"] = s.faces_total;
+  y["faces_observed"] = s.faces_observed;
+  y["area_total_mm2"] = s.area_total_mm2;
+  y["area_observed_mm2"] = s.area_observed_mm2;
+  y["observed_fraction_area"] = s.observed_fraction_area();
+  y["observed_fraction_faces"] = s.faces_total ? static_cast<double>(s.faces_observed) / s.faces_total : 0.0;
   AtomicFile report(join_path(dir, "coverage.yaml"));
-  report.write("# " + yaml_comment + "\n" + std::string(y.c_str()) + "\n");
+  report.write("# " + yaml_comment + "\n" + yaml_text(y));
   report.commit();
 }
 

@@ -12,6 +12,7 @@
 
 #include "c3reg/atomic_file.h"
 #include "c3reg/c3vd_codec.h"
+#include "c3reg/config.h"
 #include "c3reg/camera_model.h"
 #include "c3reg/error.h"
 #include "c3reg/gt/exr_io.h"
@@ -56,12 +57,6 @@ bool frame_complete(const std::string& dir, int frame, bool exr) {
   return true;
 }
 
-std::string dump(const YAML::Node& node) {
-  YAML::Emitter e;
-  e << node;
-  return e.c_str();
-}
-
 // What decides the frames' content: an earlier render with other settings must not be resumed into.
 YAML::Node render_settings(const RunConfig& run, const YAML::Node& resolved, const Eigen::Isometry3d& T_world_model,
                            int num_frames, const RenderGtOptions& options) {
@@ -81,7 +76,7 @@ YAML::Node render_settings(const RunConfig& run, const YAML::Node& resolved, con
 std::string first_difference(const YAML::Node& a, const YAML::Node& b) {
   for (const auto& kv : a) {
     const std::string key = kv.first.as<std::string>();
-    if (!b[key] || dump(kv.second) != dump(b[key])) return key;
+    if (!b[key] || yaml_text(kv.second) != yaml_text(b[key])) return key;
   }
   return "?";
 }
@@ -105,7 +100,7 @@ void check_output_folder(const std::string& dir, const YAML::Node& settings, boo
   } catch (const YAML::Exception& e) {
     fail(record + ": cannot read the earlier render's record: " + e.what());
   }
-  if (dump(earlier["settings"]) != dump(settings) && !overwrite)
+  if (yaml_text(earlier["settings"]) != yaml_text(settings) && !overwrite)
     fail(record + ": this folder holds ground truth rendered with other settings ('" +
          first_difference(settings, earlier["settings"]) +
          "' differs), so its frames cannot be resumed; choose another --out, or --overwrite to render every frame "
@@ -116,7 +111,7 @@ void write_record(const std::string& dir, const YAML::Node& record) {
   AtomicFile file(join_path(dir, kRecordName));
   file.write("# c3reg rendergt: how this folder's ground truth was made. README's \"Ground truth\" section decodes "
              "each file.\n" +
-             dump(record) + "\n");
+             yaml_text(record));
   file.commit();
 }
 

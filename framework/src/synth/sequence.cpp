@@ -13,6 +13,7 @@
 
 #include "c3reg/atomic_file.h"
 #include "c3reg/c3vd_codec.h"
+#include "c3reg/config.h"
 #include "c3reg/camera_model.h"
 #include "c3reg/error.h"
 #include "c3reg/hand_eye.h"
@@ -113,13 +114,6 @@ cv::Mat distortion_field(int w, int h, double amplitude, Draw& d) {
       field.at<float>(v, u) = static_cast<float>(s);
     }
   return field;
-}
-
-std::string yaml_text(const YAML::Node& node) {
-  YAML::Emitter e;
-  e.SetDoublePrecision(15);  // 0.1 reads as 0.1, not 0.10000000000000001; 15 digits keep poses exact to 1e-12 mm
-  e << node;
-  return std::string(e.c_str()) + "\n";
 }
 
 YAML::Node flow(const std::vector<double>& v) {
