@@ -17,12 +17,7 @@ void describe(const char* label, const c3reg::BenchResults& r) {
   std::printf("    machine: %s\n", r.machine.c_str());
 }
 
-std::string value_text(bool present, double v) {
-  if (!present) return "-";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.4g", v);
-  return buf;
-}
+std::string value_text(bool present, double v) { return present ? c3reg::number_text(v, 4) : "-"; }
 
 }  // namespace
 

@@ -2,23 +2,17 @@
 #include "c3reg/conformance.h"
 
 #include <cmath>
-#include <cstdio>
 #include <exception>
 #include <thread>
 
 #include "c3reg/depth_estimator.h"
 #include "c3reg/edges.h"
+#include "c3reg/error.h"
 #include "c3reg/ray_table.h"
 
 namespace c3reg::conformance {
 
 namespace {
-
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
 
 // Depth of a disc (25 mm) in front of a background (45 mm), its centre shift_px right of the image's centre.
 cv::Mat disc_depth(cv::Size size, double shift_px) {
@@ -58,11 +52,16 @@ std::vector<double> concurrently(int threads, Fn fn) {
 
 bool is_kind(const Component& c, ComponentKind kind) {
   switch (kind) {
-    case ComponentKind::Camera: return dynamic_cast<const CameraModel*>(&c) != nullptr;
-    case ComponentKind::Renderer: return dynamic_cast<const Renderer*>(&c) != nullptr;
-    case ComponentKind::DepthEstimator: return dynamic_cast<const DepthEstimator*>(&c) != nullptr;
-    case ComponentKind::Loss: return dynamic_cast<const Loss*>(&c) != nullptr;
-    case ComponentKind::Optimizer: return dynamic_cast<const Optimizer*>(&c) != nullptr;
+    case ComponentKind::Camera:
+      return dynamic_cast<const CameraModel*>(&c) != nullptr;
+    case ComponentKind::Renderer:
+      return dynamic_cast<const Renderer*>(&c) != nullptr;
+    case ComponentKind::DepthEstimator:
+      return dynamic_cast<const DepthEstimator*>(&c) != nullptr;
+    case ComponentKind::Loss:
+      return dynamic_cast<const Loss*>(&c) != nullptr;
+    case ComponentKind::Optimizer:
+      return dynamic_cast<const Optimizer*>(&c) != nullptr;
   }
   return false;
 }
@@ -76,7 +75,8 @@ std::vector<std::string> check_declaration(const ComponentInfo& info) {
     if (spec.doc.empty()) problems.push_back("parameter '" + spec.name + "' has no doc line");
     std::string canonical, why;
     if (!spec.default_value.empty() && !parse_param_value(spec, spec.default_value, &canonical, &why))
-      problems.push_back("parameter '" + spec.name + "': default '" + spec.default_value + "' does not validate: " + why);
+      problems.push_back("parameter '" + spec.name + "': default '" + spec.default_value +
+                         "' does not validate: " + why);
   }
   if (!info.create) {
     problems.push_back("has no factory (ComponentInfo::create)");
@@ -84,7 +84,8 @@ std::vector<std::string> check_declaration(const ComponentInfo& info) {
   }
   try {
     std::unique_ptr<Component> made = info.create(default_params(info));
-    if (!made) problems.push_back("its factory returned null for the default parameters");
+    if (!made)
+      problems.push_back("its factory returned null for the default parameters");
     else if (!is_kind(*made, info.kind))
       problems.push_back(std::string("is declared a ") + kind_name(info.kind) +
                          " but its factory makes something that does not implement that interface");
@@ -103,15 +104,17 @@ std::vector<std::string> check_loss(const Loss& loss) {
   const double near = loss.cost(features(disc_depth(size, 1), valid), target);
   const double far = loss.cost(features(disc_depth(size, 6), valid), target);
   if (!std::isfinite(same) || !std::isfinite(near) || !std::isfinite(far))
-    problems.push_back("gives a non-finite cost (identical " + num(same) + ", 1 px " + num(near) + ", 6 px " + num(far) + ")");
+    problems.push_back("gives a non-finite cost (identical " + number_text(same) + ", 1 px " + number_text(near) +
+                       ", 6 px " + number_text(far) + ")");
   if (!(same <= near && same < far))
-    problems.push_back("is not least at identical inputs (identical " + num(same) + ", 1 px off " + num(near) +
-                       ", 6 px off " + num(far) + "); a loss is a cost, lower is better");
-  if (!(near <= far)) problems.push_back("is larger 1 px off (" + num(near) + ") than 6 px off (" + num(far) + ")");
+    problems.push_back("is not least at identical inputs (identical " + number_text(same) + ", 1 px off " +
+                       number_text(near) + ", 6 px off " + number_text(far) + "); a loss is a cost, lower is better");
+  if (!(near <= far))
+    problems.push_back("is larger 1 px off (" + number_text(near) + ") than 6 px off (" + number_text(far) + ")");
 
   // A render with no edge at all (the model out of view) must still have a finite cost.
   const double blank = loss.cost(features(cv::Mat(size, CV_32F, cv::Scalar(45.f)), valid), target);
-  if (!std::isfinite(blank)) problems.push_back("gives " + num(blank) + " for a render without edges");
+  if (!std::isfinite(blank)) problems.push_back("gives " + number_text(blank) + " for a render without edges");
 
   // Only valid pixels count: garbage outside a valid window changes nothing.
   cv::Mat window(size, CV_8U, cv::Scalar(0));
@@ -129,16 +132,16 @@ std::vector<std::string> check_loss(const Loss& loss) {
   dirty.blurred_edges.setTo(1.f, outside);
   const double with_garbage = loss.cost(dirty, target_w);
   if (!(std::abs(with_garbage - clean) <= 1e-9 * (1 + std::abs(clean))))
-    problems.push_back("looks at pixels outside `valid` (cost " + num(clean) + " becomes " + num(with_garbage) +
-                       " when only those change)");
+    problems.push_back("looks at pixels outside `valid` (cost " + number_text(clean) + " becomes " +
+                       number_text(with_garbage) + " when only those change)");
 
   // Thread safety: the framework calls one loss object for a whole population at once.
   const KeyframeFeatures rendered = features(disc_depth(size, 3), valid);
   const double serial = loss.cost(rendered, target);
   for (double parallel : concurrently(4, [&]() { return loss.cost(rendered, target); }))
     if (parallel != serial) {
-      problems.push_back("gives " + num(parallel) + " when called from several threads at once, " + num(serial) +
-                         " from one (cost() must be thread-safe and deterministic)");
+      problems.push_back("gives " + number_text(parallel) + " when called from several threads at once, " +
+                         number_text(serial) + " from one (cost() must be thread-safe and deterministic)");
       break;
     }
   return problems;
@@ -159,14 +162,16 @@ std::vector<std::string> check_camera(const CameraModel& camera) {
       worst_norm = std::max(worst_norm, std::abs(ray.norm() - 1));
       Eigen::Vector2d back;
       if (!camera.project(ray * 37.0, &back)) {
-        problems.push_back("cannot project the ray of pixel (" + num(pixel.x()) + ", " + num(pixel.y()) + ")");
+        problems.push_back("cannot project the ray of pixel (" + number_text(pixel.x()) + ", " +
+                           number_text(pixel.y()) + ")");
         continue;
       }
       worst = std::max(worst, (back - pixel).norm());
     }
   if (checked == 0) problems.push_back("unprojects no pixel of an 11 x 11 grid over the image");
-  if (worst > 1e-6) problems.push_back("project(unproject(p)) misses p by up to " + num(worst) + " px");
-  if (worst_norm > 1e-9) problems.push_back("unproject() gives rays that are not unit length (off by " + num(worst_norm) + ")");
+  if (worst > 1e-6) problems.push_back("project(unproject(p)) misses p by up to " + number_text(worst) + " px");
+  if (worst_norm > 1e-9)
+    problems.push_back("unproject() gives rays that are not unit length (off by " + number_text(worst_norm) + ")");
   return problems;
 }
 
@@ -193,10 +198,12 @@ std::vector<std::string> check_renderer(Renderer& renderer) {
     for (int v = 0; v < 30; ++v)
       for (int u = 0; u < 40; ++u) {
         const float z = result.depth_mm.at<float>(v, u);
-        if (u < 35) worst = std::max(worst, std::abs(z - 50.0));
-        else wrong_inactive += z != 0.f || result.primitive_id.at<int32_t>(v, u) != -1;
+        if (u < 35)
+          worst = std::max(worst, std::abs(z - 50.0));
+        else
+          wrong_inactive += z != 0.f || result.primitive_id.at<int32_t>(v, u) != -1;
       }
-    if (worst > 1e-3) problems.push_back("renders a plane 50 mm ahead up to " + num(worst) + " mm off");
+    if (worst > 1e-3) problems.push_back("renders a plane 50 mm ahead up to " + number_text(worst) + " mm off");
     if (wrong_inactive) problems.push_back("reports a hit on " + std::to_string(wrong_inactive) + " inactive pixels");
     const double reference = cv::sum(result.depth_mm)[0];
     for (double sum : concurrently(4, [&]() {
@@ -205,7 +212,8 @@ std::vector<std::string> check_renderer(Renderer& renderer) {
            return cv::sum(r.depth_mm)[0];
          }))
       if (sum != reference) {
-        problems.push_back("renders differently when called from several threads at once (render() must be thread-safe)");
+        problems.push_back(
+            "renders differently when called from several threads at once (render() must be thread-safe)");
         break;
       }
   } catch (const std::exception& e) {
@@ -232,9 +240,11 @@ std::vector<std::string> check_optimizer(Optimizer& optimizer) {
   try {
     const double start = optimum.squaredNorm();
     const OptimizerResult r = optimizer.minimize(quadratic, Eigen::VectorXd::Zero(6), {});
-    if (r.best_x.size() != 6) return {"returns a best point of dimension " + std::to_string(r.best_x.size()) + ", not 6"};
+    if (r.best_x.size() != 6)
+      return {"returns a best point of dimension " + std::to_string(r.best_x.size()) + ", not 6"};
     if (!(r.best_value < 0.1 * start))
-      problems.push_back("lowers a shifted quadratic only from " + num(start) + " to " + num(r.best_value));
+      problems.push_back("lowers a shifted quadratic only from " + number_text(start) + " to " +
+                         number_text(r.best_value));
     if (std::abs((r.best_x - optimum).squaredNorm() - r.best_value) > 1e-9 * (1 + r.best_value))
       problems.push_back("reports a best value that is not the objective at its best point");
     if (outside) problems.push_back("evaluates points outside the unit box [-1, 1]^6");
@@ -254,11 +264,20 @@ std::vector<std::string> check_component(const ComponentInfo& info) {
       std::unique_ptr<Component> made = info.create(default_params(info));
       std::vector<std::string> more;
       switch (info.kind) {
-        case ComponentKind::Loss: more = check_loss(static_cast<const Loss&>(*made)); break;
-        case ComponentKind::Camera: more = check_camera(static_cast<const CameraModel&>(*made)); break;
-        case ComponentKind::Renderer: more = check_renderer(static_cast<Renderer&>(*made)); break;
-        case ComponentKind::Optimizer: more = check_optimizer(static_cast<Optimizer&>(*made)); break;
-        case ComponentKind::DepthEstimator: break;  // reads or runs a network: nothing to check without data
+        case ComponentKind::Loss:
+          more = check_loss(static_cast<const Loss&>(*made));
+          break;
+        case ComponentKind::Camera:
+          more = check_camera(static_cast<const CameraModel&>(*made));
+          break;
+        case ComponentKind::Renderer:
+          more = check_renderer(static_cast<Renderer&>(*made));
+          break;
+        case ComponentKind::Optimizer:
+          more = check_optimizer(static_cast<Optimizer&>(*made));
+          break;
+        case ComponentKind::DepthEstimator:
+          break;  // reads or runs a network: nothing to check without data
       }
       problems.insert(problems.end(), more.begin(), more.end());
     } catch (const std::exception& e) {
