@@ -107,8 +107,14 @@ void Config::apply_override(const std::string& assignment) {
 }
 
 std::string Config::where(const std::string& key_path, const YAML::Node& node) const {
-  auto it = override_origin_.find(key_path);
-  if (it != override_origin_.end()) return it->second;
+  // An override of a section also set everything in it: `--set loss=edge_ncc` is where loss.plugin came from.
+  for (std::string path = key_path;;) {
+    auto it = override_origin_.find(path);
+    if (it != override_origin_.end()) return it->second;
+    const std::size_t dot = path.rfind('.');
+    if (dot == std::string::npos) break;
+    path.erase(dot);
+  }
   int line = node.IsDefined() ? node.Mark().line : -1;
   return line >= 0 ? path_ + ":" + std::to_string(line + 1) : path_;
 }
