@@ -13,17 +13,20 @@ namespace c3reg {
 EdgeObjective::EdgeObjective(const Renderer& renderer, const Loss& loss, const CameraModel& camera,
                              const cv::Mat& scope_mask, const EdgeSettings& edges,
                              const std::vector<Eigen::Isometry3d>& T_world_camera,
-                             const std::vector<cv::Mat>& target_depth_mm, const Eigen::Isometry3d& T_center,
-                             const TransformParams& half_range, int threads)
+                             const std::vector<cv::Mat>& target_images, const Eigen::Isometry3d& T_center,
+                             const TransformParams& half_range, int threads, FeatureDomain domain)
     : renderer_(renderer),
       loss_(loss),
       edges_(edges),
       needs_(loss.needs()),
       T_center_(T_center),
       half_range_(half_range),
-      threads_(threads > 0 ? threads : omp_get_max_threads()) {
-  if (T_world_camera.size() != target_depth_mm.size() || T_world_camera.empty())
-    fail("internal error: keyframe poses and target depths differ in number");
+      threads_(threads > 0 ? threads : omp_get_max_threads()),
+      domain_(domain) {
+  if (T_world_camera.size() != target_images.size() || T_world_camera.empty())
+    fail("internal error: keyframe poses and target images differ in number");
+  if (domain_ == FeatureDomain::Colour && (needs_ & kNeedDepth))
+    fail("the loss compares depth, which the colour domain does not have; use an edge loss");
   rays_ = make_ray_table(camera, scope_mask);
   cv::Mat mask = scope_mask.empty() ? cv::Mat(camera.height_px(), camera.width_px(), CV_8U, cv::Scalar(255)) : scope_mask;
   valid_ = make_valid_mask(mask, edges.border_erosion_px);
@@ -32,11 +35,12 @@ EdgeObjective::EdgeObjective(const Renderer& renderer, const Loss& loss, const C
   for (std::size_t k = 0; k < T_world_camera.size(); ++k) {
     ObjectiveKeyframe kf;
     kf.T_world_camera = T_world_camera[k];
-    if (target_depth_mm[k].cols != camera.width_px() || target_depth_mm[k].rows != camera.height_px())
-      fail("internal error: target depth size differs from the camera's at this scale");
-    compute_edge_features(target_depth_mm[k], valid_, edges_, needs_ | kNeedDepth, &kf.target);
-    // compute_edge_features shares depth's data; own it, the caller's image may go away.
-    kf.target.depth_mm = target_depth_mm[k].clone();
+    if (target_images[k].cols != camera.width_px() || target_images[k].rows != camera.height_px() ||
+        target_images[k].type() != CV_32F)
+      fail("internal error: a target image is not CV_32F of the camera's size at this scale");
+    // Own the image: the features share its data, and the caller's image may go away.
+    kf.target_image = target_images[k].clone();
+    image_features(kf.target_image, needs_, &kf.target);
     keyframes_.push_back(std::move(kf));
   }
   workspaces_.resize(threads_);
@@ -59,8 +63,8 @@ Eigen::VectorXd EdgeObjective::unit_point(const Eigen::Isometry3d& T_world_model
 
 double EdgeObjective::keyframe_cost(const Eigen::Isometry3d& T_model_world, std::size_t k, Workspace* ws) const {
   const ObjectiveKeyframe& kf = keyframes_[k];
-  renderer_.render(rays_, T_model_world * kf.T_world_camera, kRenderDepth, &ws->render);
-  compute_edge_features(ws->render.depth_mm, valid_, edges_, needs_, &ws->features);
+  renderer_.render(rays_, T_model_world * kf.T_world_camera, render_outputs(), &ws->render);
+  image_features(rendered_image(ws->render, &ws->lit), needs_, &ws->features);
   return loss_.cost(ws->features, kf.target);
 }
 
@@ -98,7 +102,47 @@ double EdgeObjective::evaluate_transform(const Eigen::Isometry3d& T_world_model)
 void EdgeObjective::render_keyframe(const Eigen::Isometry3d& T_world_model, std::size_t k, RenderResult* render,
                                     KeyframeFeatures* features) const {
   renderer_.render(rays_, T_world_model.inverse() * keyframes_[k].T_world_camera, kRenderDepth | kRenderShading, render);
-  compute_edge_features(render->depth_mm, valid_, edges_, needs_ | kNeedEdges | kNeedBlurredEdges, features);
+  cv::Mat lit;
+  image_features(rendered_image(*render, &lit), needs_ | kNeedEdges | kNeedBlurredEdges, features);
+}
+
+void EdgeObjective::image_features(const cv::Mat& image, unsigned needs, KeyframeFeatures* out) const {
+  if (domain_ == FeatureDomain::Depth) compute_edge_features(image, valid_, edges_, needs | kNeedDepth, out);
+  else compute_intensity_edge_features(image, valid_, edges_, needs, out);
+}
+
+unsigned EdgeObjective::render_outputs() const {
+  return domain_ == FeatureDomain::Depth ? kRenderDepth : kRenderDepth | kRenderShading;
+}
+
+const cv::Mat& EdgeObjective::rendered_image(const RenderResult& render, cv::Mat* lit) const {
+  if (domain_ == FeatureDomain::Depth) return render.depth_mm;
+  // The scope's light sits at the lens, so a frame darkens with the square of the distance along the ray; that
+  // falloff is what makes a fold's far side dark behind its rim. Intensity = shading × (r_ref / range)², range =
+  // z / the ray's z; r_ref only sets where the log is clamped, and a global gain is an offset in the log.
+  constexpr float kReferenceRangeMm = 20.f;
+  lit->create(render.shading.size(), CV_32F);
+  for (int v = 0; v < lit->rows; ++v) {
+    const float* z = render.depth_mm.ptr<float>(v);
+    const float* shade = render.shading.ptr<float>(v);
+    float* out = lit->ptr<float>(v);
+    for (int u = 0; u < lit->cols; ++u) {
+      const float ray_z = rays_.ray_camera[rays_.index(u, v)].z();
+      const float range = ray_z > 0 ? z[u] / ray_z : 0.f;
+      out[u] = z[u] > 0 && range > 0 ? shade[u] * (kReferenceRangeMm / range) * (kReferenceRangeMm / range) : 0.f;
+    }
+  }
+  return *lit;
+}
+
+FeatureDomain feature_domain_from_name(const std::string& name) {
+  if (name == "depth") return FeatureDomain::Depth;
+  if (name == "colour") return FeatureDomain::Colour;
+  fail("unknown feature domain '" + name + "': expected depth or colour");
+}
+
+const char* feature_domain_name(FeatureDomain domain) {
+  return domain == FeatureDomain::Depth ? "depth" : "colour";
 }
 
 }  // namespace c3reg

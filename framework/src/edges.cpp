@@ -77,6 +77,33 @@ void clamp_inside(const cv::Mat& valid, cv::Mat* blurred) {
   }
 }
 
+// Sobel, Canny, mask and blur of the per-thread scratch's canny_input, the part both domains share.
+void edges_of_canny_input(const cv::Mat& valid, const EdgeSettings& settings, double canny_low, double canny_high,
+                          unsigned needs, KeyframeFeatures* out) {
+  EdgeScratch& s = scratch();
+
+  // Sobel normalized so a unit-slope ramp reads 1 (1/8, 1/128, 1/2048 for apertures 3, 5, 7), times the gain.
+  const double sobel_to_counts = kCannyCountsPerUnit / std::ldexp(1.0, 2 * settings.aperture - 3);
+  cv::Sobel(s.canny_input, s.derivative, CV_32F, 1, 0, settings.aperture, sobel_to_counts, 0, cv::BORDER_REFLECT_101);
+  s.derivative.convertTo(s.dx, CV_16S);  // rounds and saturates
+  cv::Sobel(s.canny_input, s.derivative, CV_32F, 0, 1, settings.aperture, sobel_to_counts, 0, cv::BORDER_REFLECT_101);
+  s.derivative.convertTo(s.dy, CV_16S);
+  cv::Canny(s.dx, s.dy, out->edges, canny_low * kCannyCountsPerUnit,
+            canny_high * kCannyCountsPerUnit, settings.l2_gradient);
+  binarize_inside(valid, &out->edges);
+
+  if (!(needs & kNeedBlurredEdges)) return;
+  if (settings.sigma_px == 0) {
+    out->edges.convertTo(out->blurred_edges, CV_32F);
+    return;
+  }
+  make_blur_kernels(settings.sigma_px, &s);
+  // Zero beyond the image: an edge near the border must not be mirrored into a second one.
+  cv::sepFilter2D(out->edges, out->blurred_edges, CV_32F, s.kernel_peak_one, s.kernel_unit_sum, cv::Point(-1, -1),
+                  0, cv::BORDER_CONSTANT);
+  clamp_inside(valid, &out->blurred_edges);
+}
+
 }  // namespace
 
 void validate_edge_settings(const EdgeSettings& s) {
@@ -91,6 +118,11 @@ void validate_edge_settings(const EdgeSettings& s) {
     bad("aperture = " + std::to_string(s.aperture) + ": must be 3, 5 or 7");
   if (!(s.max_depth_mm > kEdgeMinDepthMm))
     bad("max_depth_mm = " + std::to_string(s.max_depth_mm) + ": must be > " + std::to_string(kEdgeMinDepthMm));
+  if (!(s.intensity_canny_low >= 0))
+    bad("intensity_canny_low = " + std::to_string(s.intensity_canny_low) + ": must be >= 0");
+  if (!(s.intensity_canny_high >= s.intensity_canny_low))
+    bad("intensity_canny_high = " + std::to_string(s.intensity_canny_high) + ": must be >= intensity_canny_low (" +
+        std::to_string(s.intensity_canny_low) + ")");
   if (s.border_erosion_px < 0) bad("border_erosion_px = " + std::to_string(s.border_erosion_px) + ": must be >= 0");
 }
 
@@ -109,27 +141,23 @@ void compute_edge_features(const cv::Mat& depth_mm, const cv::Mat& valid, const 
   EdgeScratch& s = scratch();
   far_fill_and_clamp(depth_mm, static_cast<float>(settings.max_depth_mm), &s.canny_input);
   if (settings.log_depth) cv::log(s.canny_input, s.canny_input);
+  edges_of_canny_input(valid, settings, settings.canny_low, settings.canny_high, needs, out);
+}
 
-  // Sobel normalized so a unit-slope ramp reads 1 (1/8, 1/128, 1/2048 for apertures 3, 5, 7), times the gain.
-  const double sobel_to_counts = kCannyCountsPerUnit / std::ldexp(1.0, 2 * settings.aperture - 3);
-  cv::Sobel(s.canny_input, s.derivative, CV_32F, 1, 0, settings.aperture, sobel_to_counts, 0, cv::BORDER_REFLECT_101);
-  s.derivative.convertTo(s.dx, CV_16S);  // rounds and saturates
-  cv::Sobel(s.canny_input, s.derivative, CV_32F, 0, 1, settings.aperture, sobel_to_counts, 0, cv::BORDER_REFLECT_101);
-  s.derivative.convertTo(s.dy, CV_16S);
-  cv::Canny(s.dx, s.dy, out->edges, settings.canny_low * kCannyCountsPerUnit,
-            settings.canny_high * kCannyCountsPerUnit, settings.l2_gradient);
-  binarize_inside(valid, &out->edges);
-
-  if (!(needs & kNeedBlurredEdges)) return;
-  if (settings.sigma_px == 0) {
-    out->edges.convertTo(out->blurred_edges, CV_32F);
-    return;
-  }
-  make_blur_kernels(settings.sigma_px, &s);
-  // Zero beyond the image: an edge near the border must not be mirrored into a second one.
-  cv::sepFilter2D(out->edges, out->blurred_edges, CV_32F, s.kernel_peak_one, s.kernel_unit_sum, cv::Point(-1, -1),
-                  0, cv::BORDER_CONSTANT);
-  clamp_inside(valid, &out->blurred_edges);
+void compute_intensity_edge_features(const cv::Mat& intensity, const cv::Mat& valid, const EdgeSettings& settings,
+                                     unsigned needs, KeyframeFeatures* out) {
+  validate_edge_settings(settings);
+  if (intensity.empty() || intensity.type() != CV_32FC1)
+    throw Error("compute_intensity_edge_features: intensity must be CV_32F");
+  if (valid.type() != CV_8UC1 || valid.size() != intensity.size())
+    throw Error("compute_intensity_edge_features: valid must be CV_8U of the image's size (" +
+                std::to_string(intensity.cols) + "x" + std::to_string(intensity.rows) + ")");
+  out->valid = valid;
+  if (!(needs & (kNeedEdges | kNeedBlurredEdges))) return;
+  EdgeScratch& s = scratch();
+  cv::max(intensity, kEdgeMinIntensity, s.canny_input);
+  cv::log(s.canny_input, s.canny_input);
+  edges_of_canny_input(valid, settings, settings.intensity_canny_low, settings.intensity_canny_high, needs, out);
 }
 
 cv::Mat make_valid_mask(const cv::Mat& scope_mask, int erosion_px) {

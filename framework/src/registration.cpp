@@ -52,12 +52,12 @@ cv::Mat scaled_mask(const cv::Mat& mask, const CameraModel& camera) {
   return out > 127;
 }
 
-cv::Mat scaled_depth(const cv::Mat& depth_mm, const CameraModel& camera) {
-  if (depth_mm.cols == camera.width_px() && depth_mm.rows == camera.height_px()) return depth_mm;
+cv::Mat scaled_image(const cv::Mat& image, const CameraModel& camera) {
+  if (image.cols == camera.width_px() && image.rows == camera.height_px()) return image;
   // INTER_AREA averages the full-resolution pixels each coarse pixel covers: the network's per-pixel noise is
-  // reduced as a real lower-resolution sensor would, and the sample centres match ScaledCamera's.
+  // reduced as a real lower-resolution sensor would (so is a grey frame's), and the sample centres match ScaledCamera's.
   cv::Mat out;
-  cv::resize(depth_mm, out, cv::Size(camera.width_px(), camera.height_px()), 0, 0, cv::INTER_AREA);
+  cv::resize(image, out, cv::Size(camera.width_px(), camera.height_px()), 0, 0, cv::INTER_AREA);
   return out;
 }
 
@@ -101,7 +101,9 @@ Eigen::Isometry3d run_registration(const RunConfig& run, const Registry& registr
   std::vector<Eigen::Isometry3d> T_world_camera;
   for (int f : keyframes) T_world_camera.push_back(camera_pose_from_robot(seq.hand_eye, pose_log.at(seq.frame_time_s(f))));
   cv::Mat mask = load_sequence_mask(seq, W, H);
-  std::vector<cv::Mat> rgb(keyframes.size()), target_depth(keyframes.size());
+  const FeatureDomain domain = feature_domain_from_name(run.registration.domain);
+  // Depth domain: the depth estimator's frames; colour domain: the grey frames themselves, linear in [0, 1].
+  std::vector<cv::Mat> rgb(keyframes.size()), target_images(keyframes.size());
   for (std::size_t k = 0; k < keyframes.size(); ++k) {
     KeyframeInput in;
     in.frame_index = keyframes[k];
@@ -110,11 +112,19 @@ Eigen::Isometry3d run_registration(const RunConfig& run, const Registry& registr
     in.sequence_dir = seq.dir;
     in.width_px = W;
     in.height_px = H;
-    target_depth[k] = depth_estimator->estimate(in);
-    if (target_depth[k].type() != CV_32F || target_depth[k].cols != W || target_depth[k].rows != H)
-      fail("depth estimator '" + run.depth_estimator.name + "' returned a " + std::to_string(target_depth[k].cols) +
-           "x" + std::to_string(target_depth[k].rows) + " image for frame " + std::to_string(keyframes[k]) +
-           ", expected " + std::to_string(W) + "x" + std::to_string(H) + " float depth");
+    if (domain == FeatureDomain::Colour) {
+      // Video is gamma-encoded; the edges are taken of linear intensity, as the render's (sRGB's 2.2).
+      cv::Mat grey;
+      cv::cvtColor(rgb[k], grey, cv::COLOR_BGR2GRAY);
+      grey.convertTo(grey, CV_32F, 1.0 / 255.0);
+      cv::pow(grey, 2.2, target_images[k]);
+      continue;
+    }
+    cv::Mat& depth = target_images[k] = depth_estimator->estimate(in);
+    if (depth.type() != CV_32F || depth.cols != W || depth.rows != H)
+      fail("depth estimator '" + run.depth_estimator.name + "' returned a " + std::to_string(depth.cols) + "x" +
+           std::to_string(depth.rows) + " image for frame " + std::to_string(keyframes[k]) + ", expected " +
+           std::to_string(W) + "x" + std::to_string(H) + " float depth");
   }
   const auto t_mesh = Clock::now();
   Mesh mesh = load_obj(seq.mesh_path);
@@ -122,7 +132,8 @@ Eigen::Isometry3d run_registration(const RunConfig& run, const Registry& registr
   log << "c3reg register: " << keyframes.size() << " keyframes of " << num_frames << " frames, mesh "
       << mesh.triangle_count() << " triangles (loaded and BVH built in " << number_text(seconds_since(t_mesh), 3) << " s), "
       << W << "x" << H << " camera '" << run.camera.name << "', loss '" << run.loss.name << "', optimizer '"
-      << run.optimizer_stages.front().name << (run.optimizer_is_list ? "' (first stage)\n" : "'\n");
+      << run.optimizer_stages.front().name << (run.optimizer_is_list ? "' (first stage)" : "'") << ", "
+      << feature_domain_name(domain) << " domain\n";
 
   const Eigen::Isometry3d T_initial = transform_from_params(seq.initial_transform);
   Eigen::Isometry3d T_current = T_initial;
@@ -140,10 +151,11 @@ Eigen::Isometry3d run_registration(const RunConfig& run, const Registry& registr
     // sigma_px is in the stage's own pixels: the blur, and with it the capture range, is widest in full-resolution
     // terms at the coarsest stage, where the misalignment is largest (a Gaussian pyramid's habit).
     const EdgeSettings& edges = run.edges;
-    std::vector<cv::Mat> depth_s;
-    for (const auto& d : target_depth) depth_s.push_back(scaled_depth(d, *stage_camera));
+    std::vector<cv::Mat> images_s;
+    for (const auto& image : target_images) images_s.push_back(scaled_image(image, *stage_camera));
     auto objective = std::make_unique<EdgeObjective>(*renderer, *loss, *stage_camera, scaled_mask(mask, *stage_camera),
-                                                     edges, T_world_camera, depth_s, T_current, half_range, run.threads);
+                                                     edges, T_world_camera, images_s, T_current, half_range,
+                                                     run.threads, domain);
     const ComponentChoice& stage_optimizer = run.optimizer_stages[stage];
     auto optimizer = registry.create<Optimizer>(stage_optimizer.name, stage_optimizer.params);
     const auto t_stage = Clock::now();
@@ -193,6 +205,7 @@ Eigen::Isometry3d run_registration(const RunConfig& run, const Registry& registr
   result["loss_scale"] = stages.back().scale;
   result["loss_initial"] = loss_initial;
   result["loss_final"] = loss_final;
+  result["domain"] = feature_domain_name(domain);
   long evaluations = 0;
   int generations = 0;
   for (const auto& s : stages) {
@@ -246,8 +259,8 @@ Eigen::Isometry3d run_registration(const RunConfig& run, const Registry& registr
     KeyframeFeatures rendered;
     for (std::size_t k = 0; k < keyframes.size(); ++k) {
       // Edges of the target at the last stage's scale (green) against the render (magenta); white where both.
-      KeyframeFeatures target = last_objective->keyframes()[k].target;
-      compute_edge_features(target.depth_mm, last_objective->valid(), run.edges, kNeedEdges, &target);
+      KeyframeFeatures target;
+      last_objective->image_features(last_objective->keyframes()[k].target_image, kNeedEdges, &target);
       for (int which = 0; which < 2; ++which) {
         last_objective->render_keyframe(which == 0 ? T_initial : T_current, k, &render, &rendered);
         char name[64];

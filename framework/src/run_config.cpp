@@ -6,6 +6,7 @@
 
 #include "c3reg/atomic_file.h"
 #include "c3reg/error.h"
+#include "c3reg/loss.h"
 
 namespace c3reg {
 
@@ -45,14 +46,20 @@ const std::vector<SectionSpec>& framework_sections() {
         ParamSpec::Int("aperture", 3, 3, 7, "Sobel aperture (3, 5 or 7)"),
         ParamSpec::Bool("log_depth", true, "run Canny on log depth, so a per-frame scale error does not matter"),
         ParamSpec::Double("max_depth_mm", 100, 1, 1e5, "mm", "depth is clamped here; no hit reads as this far"),
-        ParamSpec::Int("border_erosion_px", 4, 0, 1000, "edges this close to the scope mask border are ignored")}},
+        ParamSpec::Int("border_erosion_px", 4, 0, 1000, "edges this close to the scope mask border are ignored"),
+        ParamSpec::Double("intensity_canny_low", 0.35, 0, 1e6, "",
+                          "colour domain: Canny low threshold (per-pixel derivative of log linear intensity)"),
+        ParamSpec::Double("intensity_canny_high", 0.70, 0, 1e6, "", "colour domain: Canny high threshold")}},
       {"registration",
        "the search: bounds about T_initial (scaled to the optimizer's unit box) and coarse-to-fine stages",
        {ParamSpec::Double("rotation_bound_rad", 0.1, 1e-6, 3.2, "rad", "± bound of each Euler angle about T_initial"),
         ParamSpec::Double("translation_bound_mm", 7.5, 1e-6, 1e4, "mm", "± bound of each translation about T_initial"),
         ParamSpec::DoubleList("scales", "[0.125, 0.25]", -1, "", "image scale of each stage (1 = full resolution)"),
         ParamSpec::Double("stage_shrink", 0.25, 1e-3, 1, "", "each later stage searches bounds × this about the last result"),
-        ParamSpec::Bool("write_overlays", true, "write PNG overlays of target and rendered edges per keyframe")}},
+        ParamSpec::Bool("write_overlays", true, "write PNG overlays of target and rendered edges per keyframe"),
+        ParamSpec::Choice("domain", "depth", {"depth", "colour"},
+                          "depth: edges of estimated vs rendered depth (the paper); colour: edges of the grey frame "
+                          "vs a Lambertian render with the light at the camera (the paper's baseline)")}},
   };
   return sections;
 }
@@ -151,6 +158,8 @@ RunConfig resolve_run_config(Config config, const Registry& registry) {
   run.edges.log_depth = ed.get_bool("log_depth");
   run.edges.max_depth_mm = ed.get_double("max_depth_mm");
   run.edges.border_erosion_px = static_cast<int>(ed.get_int("border_erosion_px"));
+  run.edges.intensity_canny_low = ed.get_double("intensity_canny_low");
+  run.edges.intensity_canny_high = ed.get_double("intensity_canny_high");
   try {
     validate_edge_settings(run.edges);
   } catch (const Error& e) {
@@ -163,6 +172,7 @@ RunConfig resolve_run_config(Config config, const Registry& registry) {
   run.registration.scales = reg.get_doubles("scales");
   run.registration.stage_shrink = reg.get_double("stage_shrink");
   run.registration.write_overlays = reg.get_bool("write_overlays");
+  run.registration.domain = reg.get_string("domain");
   if (run.registration.scales.empty())
     fail(config.where("registration.scales", config.root()["registration"]["scales"]) +
          ": registration.scales needs at least one scale");
@@ -184,6 +194,10 @@ RunConfig resolve_run_config(Config config, const Registry& registry) {
   component(ComponentKind::DepthEstimator, "depth_estimator", config.root()["depth_estimator"], "files",
             &run.depth_estimator);
   component(ComponentKind::Loss, "loss", config.root()["loss"], "edge_product", &run.loss);
+  if (run.registration.domain == "colour" && (registry.create<Loss>(run.loss.name, run.loss.params)->needs() & kNeedDepth))
+    fail(config.where("registration.domain", config.root()["registration"]["domain"]) + ": loss '" + run.loss.name +
+         "' compares depth, which registration.domain 'colour' does not have; choose an edge loss (edge_product, "
+         "edge_ncc, edge_l1, edge_l2, edge_dice) or domain 'depth'");
   const YAML::Node optimizer = config.root()["optimizer"];
   const std::size_t n_stages = run.registration.scales.size();
   run.optimizer_is_list = optimizer.IsSequence();

@@ -9,6 +9,7 @@
 
 #include <Eigen/Geometry>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "c3reg/camera_model.h"
@@ -20,19 +21,28 @@
 
 namespace c3reg {
 
+// What is compared. Depth (the paper's method): edges of the estimated depth against edges of rendered depth.
+// Colour (the paper's baseline): edges of the grey video frame against edges of a render with Lambertian shading
+// and the light at the camera; losses that read depth have nothing to read there.
+enum class FeatureDomain { Depth, Colour };
+FeatureDomain feature_domain_from_name(const std::string& name);  // "depth" | "colour"; Error otherwise
+const char* feature_domain_name(FeatureDomain domain);
+
 struct ObjectiveKeyframe {
   Eigen::Isometry3d T_world_camera;  // B_k, camera pose from the pose log and hand-eye calibration
+  cv::Mat target_image;              // what the target features come from: depth (mm) or grey intensity in [0, 1]
   KeyframeFeatures target;           // computed once, at this objective's scale
 };
 
 class EdgeObjective {
  public:
-  // camera: at the working scale; scope_mask: CV_8U at that scale (empty = all); target_depth_mm: one per keyframe,
-  // at that scale. T_center is T_world_model at x = 0; half_range is the ± bound of each parameter.
+  // camera: at the working scale; scope_mask: CV_8U at that scale (empty = all); target_images: one CV_32F image
+  // per keyframe at that scale, depth in mm (FeatureDomain::Depth) or grey intensity in [0, 1] (Colour).
+  // T_center is T_world_model at x = 0; half_range is the ± bound of each parameter.
   EdgeObjective(const Renderer& renderer, const Loss& loss, const CameraModel& camera, const cv::Mat& scope_mask,
                 const EdgeSettings& edges, const std::vector<Eigen::Isometry3d>& T_world_camera,
-                const std::vector<cv::Mat>& target_depth_mm, const Eigen::Isometry3d& T_center,
-                const TransformParams& half_range, int threads);
+                const std::vector<cv::Mat>& target_images, const Eigen::Isometry3d& T_center,
+                const TransformParams& half_range, int threads, FeatureDomain domain = FeatureDomain::Depth);
 
   // T_world_model of a point of the unit box.
   Eigen::Isometry3d model_transform(const Eigen::VectorXd& x_unit) const;
@@ -45,6 +55,13 @@ class EdgeObjective {
   // Rendered features of keyframe k at a transform (for overlays and benchmarks).
   void render_keyframe(const Eigen::Isometry3d& T_world_model, std::size_t k, RenderResult* render,
                        KeyframeFeatures* features) const;
+  // Features (the `needs` bits) of an image of this objective's domain: depth in mm or intensity in [0, 1].
+  void image_features(const cv::Mat& image, unsigned needs, KeyframeFeatures* out) const;
+  // What the renderer must produce for this domain, and the image of a render the features come from: its depth,
+  // or (colour) its Lambertian shading lit by a point light at the camera, written into *lit.
+  unsigned render_outputs() const;
+  const cv::Mat& rendered_image(const RenderResult& render, cv::Mat* lit) const;
+  FeatureDomain domain() const { return domain_; }
 
   const std::vector<ObjectiveKeyframe>& keyframes() const { return keyframes_; }
   const RayTable& rays() const { return rays_; }
@@ -53,6 +70,7 @@ class EdgeObjective {
  private:
   struct Workspace {
     RenderResult render;
+    cv::Mat lit;  // colour domain: the render's intensity
     KeyframeFeatures features;
   };
   double keyframe_cost(const Eigen::Isometry3d& T_model_world, std::size_t k, Workspace* ws) const;
@@ -68,6 +86,7 @@ class EdgeObjective {
   TransformParams half_range_;
   Eigen::Vector3d pivot_model_mm_;  // mean keyframe camera position in the model frame at T_center
   int threads_;
+  FeatureDomain domain_;
   mutable std::vector<Workspace> workspaces_;  // one per thread
 };
 

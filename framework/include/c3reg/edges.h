@@ -24,10 +24,18 @@ struct EdgeSettings {
   double max_depth_mm = 100;   // no hit (0) reads as this far; depth is clamped to it (C3VD clamps at 100 mm)
   int border_erosion_px = 4;   // for make_valid_mask: must exceed the Canny footprint at the mask border (~2 px)
   bool log_depth = true;       // Canny on log depth: a global scale error of predicted depth becomes an offset
+  // The colour domain (the paper's baseline): Canny thresholds on the per-pixel derivative of log linear intensity,
+  // so that exposure (a global gain) does not matter, as log depth makes depth scale not matter. A fold's rim
+  // against the darker wall behind it is an intensity ratio of 2-4 (log 0.7-1.4, about half that per pixel), but
+  // so are the mucosa's vessels: at 0.1/0.25 the synthetic frames' vessels gave most target edges, at 0.35/0.7
+  // mostly fold contours remain (judged on overlays of the synthetic frames; texture is what this domain fights).
+  double intensity_canny_low = 0.35;
+  double intensity_canny_high = 0.70;
 };
 
 // Depth below this is clamped to it before the log (no real surface is closer to the lens).
 constexpr double kEdgeMinDepthMm = 0.01;
+constexpr double kEdgeMinIntensity = 1.0 / 255.0;
 // Fixed gain from the per-pixel derivative (Sobel normalized to a unit-slope ramp) to the CV_16S counts cv::Canny
 // reads. 600 keeps the steepest possible step in range in both modes (half of 100 mm per pixel, or of
 // log(100 / 0.01) per pixel, is below 32767 / 600) with a resolution of 0.0017 per pixel.
@@ -45,6 +53,12 @@ void validate_edge_settings(const EdgeSettings& settings);
 // when several threads call this at once, OpenCV runs all but one of them serially, and results do not depend on it.
 void compute_edge_features(const cv::Mat& depth_mm, const cv::Mat& valid, const EdgeSettings& settings,
                            unsigned needs, KeyframeFeatures* out);
+
+// The same features of a linear grey image (CV_32F, 0..1: a decoded video frame, or a Lambertian render lit from
+// the camera), on its log with the intensity thresholds, for registering in the colour domain. Intensity below
+// kEdgeMinIntensity (one 8-bit step; black, or no hit) is clamped to it. depth_mm is left as it was.
+void compute_intensity_edge_features(const cv::Mat& intensity, const cv::Mat& valid, const EdgeSettings& settings,
+                                     unsigned needs, KeyframeFeatures* out);
 
 // The pixels that count: the scope mask (CV_8U, non-zero inside) eroded by a disc of radius erosion_px, as CV_8U
 // 0/1. Outside the image counts as inside, since the image border is no depth discontinuity (Sobel reflects there).

@@ -40,6 +40,7 @@ struct RegistrationSettings {
   std::vector<double> scales;         // coarse-to-fine image scales, one optimizer stage each
   double stage_shrink = 0.25;         // bounds of each later stage = previous stage's × this, about its result
   bool write_overlays = true;
+  std::string domain = "depth";       // FeatureDomain name: "depth" (the paper's method) or "colour" (its baseline)
 };
 
 struct ComponentChoice {
