@@ -6,6 +6,7 @@
 #include "c3reg/mesh.h"
 #include "c3reg/synth/phantom.h"
 #include "c3reg/synth/sequence.h"
+#include "c3reg/synth/synth_set.h"
 #include "commands.h"
 
 namespace c3reg_app {
@@ -51,7 +52,7 @@ void add_synth_commands(CLI::App& app, Action* action) {
   sequence->add_option("--frames", sa->frames, "Number of video frames")->capture_default_str()->check(CLI::Range(1, 100000));
   sequence->add_option("--out", sa->out_dir, "Output folder")->required();
   sequence->add_option("--seed", *seed, "Seed")->capture_default_str();
-  sequence->add_option("--texture", sa->texture, "Appearance (mucosa_a, mucosa_b, mucosa_c, heldout)")->capture_default_str();
+  sequence->add_option("--texture", sa->texture, "Appearance (mucosa_a, mucosa_b, mucosa_c; heldout is kept for the paper set)")->capture_default_str();
   sequence->add_option("--fps", sa->frame_rate_hz, "Video frame rate (Hz)")->capture_default_str()->check(CLI::Range(1.0, 1000.0));
   sequence->add_option("--time-offset", sa->time_offset_s, "Shift of the pose log against the video (s)")->capture_default_str();
   sequence->add_option("--scale", sa->image_scale, "Image scale (1 = 1350x1080)")->capture_default_str()->check(CLI::Range(0.05, 1.0));
@@ -64,6 +65,28 @@ void add_synth_commands(CLI::App& app, Action* action) {
       sa->trajectory = c3reg::synth::trajectory_from_name(*trajectory);
       sa->seed = static_cast<uint64_t>(*seed);
       c3reg::synth::synthesize_sequence(*sa, loaded_registry(*plugin_paths), std::cout);
+      return 0;
+    };
+  });
+
+  // The paper's experiment set in one command: what configs/paper/ sweeps make (and find) for themselves.
+  auto* set = synth->add_subcommand("set", "A set of synthetic sequences (phantom + recording per seed), as the paper's 10 x 200 frames");
+  auto ss = std::make_shared<c3reg::synth::SynthSetSettings>();
+  auto set_out = std::make_shared<std::string>();
+  auto set_plugins = std::make_shared<std::vector<std::string>>();
+  set->add_option("--out", *set_out, "Data folder (each sequence goes in <trajectory>-<frames>f-x<scale>-<texture>/seed<N>)")->required();
+  set->add_option("--count", ss->count, "Number of sequences")->capture_default_str()->check(CLI::Range(1, 10000));
+  set->add_option("--first-seed", ss->first_seed, "Seed of the first sequence (the next ones count up)")->capture_default_str();
+  set->add_option("--frames", ss->frames, "Frames per sequence")->capture_default_str()->check(CLI::Range(1, 100000));
+  set->add_option("--trajectory", ss->trajectory, "simple | moderate | complex")->capture_default_str()
+      ->check(CLI::IsMember({"simple", "moderate", "complex"}));
+  set->add_option("--texture", ss->texture, "Appearance")->capture_default_str();
+  set->add_option("--scale", ss->image_scale, "Image scale (1 = 1350x1080)")->capture_default_str()->check(CLI::Range(0.05, 1.0));
+  set->add_option("--plugin-path", *set_plugins, "Extra plugin folder (repeatable)");
+  set->callback([action, ss, set_out, set_plugins]() {
+    *action = [ss, set_out, set_plugins]() {
+      auto configs = c3reg::synth::make_synth_set(*set_out, *ss, loaded_registry(*set_plugins), std::cout);
+      for (const auto& c : configs) std::cout << c << "\n";
       return 0;
     };
   });

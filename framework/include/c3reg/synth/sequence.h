@@ -20,7 +20,9 @@ struct SequenceSynthSettings {
   TrajectoryType trajectory = TrajectoryType::Moderate;
   int frames = 200;
   uint64_t seed = 1;
-  std::string texture = "heldout";  // the appearance no other config uses (the paper holds one out)
+  // Appearance. "heldout" is kept for the paper experiments (configs/paper/, `c3reg synth set`), as the paper
+  // holds one appearance out of everything else.
+  std::string texture = "mucosa_a";
   double frame_rate_hz = 30, pose_rate_hz = 63;
   double time_offset_s = 0;    // shift of the pose log against the video (what `c3reg sync` must find)
   double image_scale = 1;      // 1 = the Olympus CF-HQ190L's 1350x1080
