@@ -19,6 +19,7 @@ void add_evaluate_command(CLI::App& app, Action* action);
 void add_synth_commands(CLI::App& app, Action* action);
 void add_bench_commands(CLI::App& app, Action* action);
 void add_rendergt_command(CLI::App& app, Action* action);
+void add_sweep_command(CLI::App& app, Action* action);
 void add_bench_compare_command(CLI::App& bench, Action* action);  // `c3reg bench compare`
 
 // Loads the plugins of the default folders, `extra` and $C3REG_PLUGIN_PATH into a process-wide registry.

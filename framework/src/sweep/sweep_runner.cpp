@@ -1,0 +1,306 @@
+// Planning, checking and running a sweep's registrations.
+#include "c3reg/sweep/sweep_runner.h"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include "c3reg/atomic_file.h"
+#include "c3reg/config.h"
+#include "c3reg/error.h"
+#include "c3reg/machine.h"
+#include "c3reg/run_config.h"
+#include "c3reg/sweep/sweep_report.h"
+#include "c3reg/version.h"
+
+extern char** environ;
+
+namespace c3reg {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// Children of the sweep, so an interrupted sweep stops them too (each then removes its own staging folder).
+constexpr int kMaxChildren = 256;
+volatile sig_atomic_t g_children[kMaxChildren];
+
+extern "C" void on_sweep_interrupt(int signal_number) {
+  for (int i = 0; i < kMaxChildren; ++i)
+    if (g_children[i] > 0) kill(static_cast<pid_t>(g_children[i]), SIGTERM);
+  remove_staged_outputs();
+  _exit(128 + signal_number);
+}
+
+std::string self_program() {
+  std::error_code ec;
+  auto p = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (ec) fail("sweep: cannot find this program's path (/proc/self/exe); pass --program");
+  return p.string();
+}
+
+Config override_config(const SweepSpec& spec, const std::vector<std::string>& overrides) {
+  Config config = Config::from_string("{}", spec.path);
+  for (const auto& o : overrides) config.apply_override(o);
+  return config;
+}
+
+std::string last_error_line(const std::string& log_path) {
+  std::ifstream in(log_path);
+  std::string line, last, error;
+  while (std::getline(in, line)) {
+    if (!line.empty()) last = line;
+    if (line.find("error") != std::string::npos) error = line;
+  }
+  return error.empty() ? last : error;
+}
+
+// One `c3reg register` in its own process: its output goes to LOG; returns the exit status (128 + signal).
+int run_child(const std::vector<std::string>& argv, const std::string& log_path, int slot) {
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&actions, 1, 2);
+  std::vector<char*> args;
+  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  pid_t pid = 0;
+  const int rc = posix_spawn(&pid, args[0], &actions, nullptr, args.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (rc != 0) fail("sweep: cannot start " + argv[0] + ": " + std::strerror(rc));
+  g_children[slot] = pid;
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  g_children[slot] = 0;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+YAML::Node run_yaml(const SweepRun& run) {
+  YAML::Node n;
+  n["id"] = run.id;
+  n["cell"] = run.cell_label;
+  n["sequence_config"] = run.sequence_config;
+  n["seed"] = run.seed;
+  for (const auto& o : run.overrides) n["overrides"].push_back(o);
+  return n;
+}
+
+}  // namespace
+
+void check_sweep_overrides(const SweepSpec& spec, const Registry& registry) {
+  std::vector<std::string> base;
+  for (const auto& [k, v] : spec.overrides) base.push_back(k + "=" + v);
+  try {
+    resolve_run_config(override_config(spec, base), registry);
+  } catch (const Error& e) {
+    fail(spec.path + ": set: " + e.what());
+  }
+  // Each value alone first, so an error names the axis and value at fault rather than a whole cell.
+  for (const auto& axis : spec.axes)
+    for (const auto& value : axis.values) {
+      std::vector<std::string> overrides = base;
+      for (const auto& [k, v] : value.overrides) overrides.push_back(k + "=" + v);
+      try {
+        resolve_run_config(override_config(spec, overrides), registry);
+      } catch (const Error& e) {
+        fail(axis.where + ": axis '" + axis.name + "', value '" + value.label + "': " + e.what());
+      }
+    }
+  for (const auto& cell : sweep_cells(spec)) {
+    std::vector<std::string> overrides = base;
+    for (std::size_t a = 0; a < cell.size(); ++a)
+      for (const auto& [k, v] : spec.axes[a].values[cell[a]].overrides) overrides.push_back(k + "=" + v);
+    try {
+      resolve_run_config(override_config(spec, overrides), registry);
+    } catch (const Error& e) {
+      fail(spec.path + ": cell '" + cell_label(spec, cell) + "': " + e.what());
+    }
+  }
+}
+
+SweepOutcome run_sweep(const SweepSpec& spec, const Registry& registry, const SweepOptions& options,
+                       std::ostream& log) {
+  const auto t_start = Clock::now();
+  if (options.out_dir.empty()) fail("sweep: no output folder (--out)");
+  check_sweep_overrides(spec, registry);
+
+  // The sequences: a list of configs, or the synthetic set of each cell (made once, shared between cells).
+  const std::string data_dir = options.data_dir.empty() ? join_path(options.out_dir, "sequences") : options.data_dir;
+  std::map<std::string, std::vector<std::string>> made;
+  auto configs_of = [&](const std::vector<std::size_t>& cell) {
+    if (!spec.synthetic) return spec.sequence_configs;
+    const synth::SynthSetSettings s = cell_synth_settings(spec, cell);
+    const std::string key = synth::synth_set_sequence_dir(data_dir, s, 0);
+    auto it = made.find(key);
+    if (it != made.end()) return it->second;
+    std::vector<std::string> configs;
+    if (options.dry_run) {
+      for (int i = 0; i < s.count; ++i) configs.push_back(join_path(synth::synth_set_sequence_dir(data_dir, s, i), "config.yaml"));
+    } else {
+      configs = synth::make_synth_set(data_dir, s, registry, log);
+    }
+    made[key] = configs;
+    return configs;
+  };
+  const std::vector<SweepRun> runs = expand_sweep(spec, configs_of);
+
+  // Every run's whole config is checked against its sequence before the first starts.
+  const std::string runs_dir = join_path(options.out_dir, "runs");
+  std::vector<RunRecord> records(runs.size());
+  std::vector<std::size_t> pending;
+  SweepOutcome outcome;
+  outcome.runs = static_cast<int>(runs.size());
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    records[i].run = &runs[i];
+    const SweepRun& run = runs[i];
+    if (!options.dry_run) {
+      if (!path_exists(run.sequence_config)) fail("sweep: run " + run.id + ": no sequence config " + run.sequence_config);
+      try {
+        resolve_run_config(Config::load(run.sequence_config, run.overrides), registry);
+      } catch (const Error& e) {
+        fail("sweep: run " + run.id + " (" + run.sequence_config + "): " + e.what());
+      }
+    }
+    const std::string dir = join_path(runs_dir, run.id);
+    const std::string recorded = join_path(dir, "run.yaml");
+    if (path_exists(recorded)) {
+      YAML::Node old = YAML::LoadFile(recorded);
+      if (yaml_text(old) != yaml_text(run_yaml(run)))
+        fail("sweep: " + recorded + " was planned with other settings than this sweep's run of that name; use another "
+             "--out, or remove the folder");
+    }
+    const std::string result = join_path(join_path(dir, "registration"), "result.yaml");
+    if (path_exists(result)) {
+      read_run_result(result, &records[i]);
+      ++outcome.finished_before;
+    } else {
+      pending.push_back(i);
+    }
+  }
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int jobs = std::max(1, std::min<int>(options.jobs > 0 ? options.jobs : cores, std::max<std::size_t>(1, pending.size())));
+  const int threads = options.threads_per_run > 0 ? options.threads_per_run : std::max(1, cores / jobs);
+  log << "c3reg sweep " << spec.name << (spec.quick ? " (quick profile)" : "") << ": " << runs.size() << " runs ("
+      << outcome.finished_before << " finished before), " << jobs << " at once with " << threads << " thread"
+      << (threads > 1 ? "s" : "") << " each\n" << std::flush;
+  if (options.dry_run) {
+    for (const auto& run : runs) log << "  " << run.id << "\n";
+    return outcome;
+  }
+  make_dirs(options.out_dir);
+  SweepRecordInfo info;
+  info.date_utc = utc_timestamp();
+  info.machine = machine_summary();
+  info.version = C3REG_VERSION;
+  info.commit = C3REG_GIT_COMMIT;
+  info.jobs = jobs;
+  info.threads_per_run = threads;
+  {
+    YAML::Node record;
+    record["sweep_file"] = spec.path;
+    record["profile"] = spec.quick ? "quick" : "full";
+    record["c3reg_version"] = info.version;
+    record["git_commit"] = info.commit;
+    record["date_utc"] = info.date_utc;
+    record["machine"] = info.machine;
+    record["jobs"] = jobs;
+    record["threads_per_run"] = threads;
+    record["data_dir"] = data_dir;
+    record["spec"] = spec.resolved;
+    AtomicFile f(join_path(options.out_dir, "sweep.yaml"));
+    f.write("# c3reg sweep record: the sweep file as run (quick profile merged), and where.\n" + yaml_text(record));
+    f.commit();
+  }
+  std::mutex mutex;
+  auto write_csv = [&]() {
+    AtomicFile f(join_path(options.out_dir, "runs.csv"));
+    f.write(runs_csv(spec, records));
+    f.commit();
+  };
+  write_csv();
+
+  const std::string program = options.program.empty() ? self_program() : options.program;
+  struct sigaction action {}, old_int {}, old_term {};
+  action.sa_handler = on_sweep_interrupt;
+  sigaction(SIGINT, &action, &old_int);
+  sigaction(SIGTERM, &action, &old_term);
+  std::atomic<std::size_t> next{0};
+  std::atomic<int> done{0};
+  std::vector<std::thread> workers;
+  for (int w = 0; w < jobs; ++w)
+    workers.emplace_back([&, w]() {
+      for (std::size_t p = next++; p < pending.size(); p = next++) {
+        RunRecord& rec = records[pending[p]];
+        const SweepRun& run = *rec.run;
+        const std::string dir = join_path(runs_dir, run.id);
+        const std::string reg = join_path(dir, "registration");
+        const std::string log_path = join_path(dir, "register.log");
+        std::string error;
+        int status = -1;
+        try {
+          make_dirs(dir);
+          AtomicFile f(join_path(dir, "run.yaml"));
+          f.write(yaml_text(run_yaml(run)));
+          f.commit();
+          std::vector<std::string> argv = {program, "register", run.sequence_config, "--out", reg, "--quiet", "--overwrite"};
+          for (const auto& o : run.overrides) argv.insert(argv.end(), {"--set", o});
+          argv.insert(argv.end(), {"--set", "threads=" + std::to_string(threads)});
+          status = run_child(argv, log_path, w);
+          if (status == 0) read_run_result(join_path(reg, "result.yaml"), &rec);
+          else error = "exit " + std::to_string(status) + ": " + last_error_line(log_path);
+        } catch (const std::exception& e) {
+          error = e.what();
+        }
+        std::lock_guard<std::mutex> lock(mutex);
+        if (error.empty()) {
+          ++outcome.succeeded;
+        } else {
+          rec.status = RunRecord::Status::Failed;
+          rec.message = error;
+          ++outcome.failed;
+        }
+        ++done;
+        log << "[" << done << "/" << pending.size() << "] " << run.id << ": "
+            << (error.empty() ? (rec.has_errors ? number_text(rec.rotation_error_deg, 3) + " deg, " +
+                                                      number_text(rec.translation_error_mm, 3) + " mm"
+                                                : std::string("done")) +
+                                    ", " + number_text(rec.wall_time_s, 3) + " s"
+                              : "FAILED (" + error + ")")
+            << "\n" << std::flush;
+        try {
+          write_csv();
+        } catch (const std::exception& e) {
+          log << "sweep: cannot write runs.csv: " << e.what() << "\n";
+        }
+      }
+    });
+  for (auto& t : workers) t.join();
+  sigaction(SIGINT, &old_int, nullptr);
+  sigaction(SIGTERM, &old_term, nullptr);
+
+  info.wall_time_s = std::chrono::duration<double>(Clock::now() - t_start).count();
+  for (const auto& r : records)
+    if (r.status == RunRecord::Status::Succeeded) info.run_time_s += r.wall_time_s;
+  const std::vector<std::string> plots = write_sweep_plots(spec, records, options.out_dir);
+  AtomicFile summary(join_path(options.out_dir, "summary.md"));
+  summary.write(summary_markdown(spec, records, info, plots));
+  summary.commit();
+  log << "wrote " << join_path(options.out_dir, "runs.csv") << ", summary.md and " << plots.size() << " plot"
+      << (plots.size() == 1 ? "" : "s") << " (" << outcome.succeeded + outcome.finished_before << " of " << runs.size()
+      << " runs finished, " << outcome.failed << " failed, " << number_text(info.wall_time_s, 4) << " s)\n";
+  return outcome;
+}
+
+}  // namespace c3reg
