@@ -91,3 +91,56 @@ TEST_CASE("edge objective: the loss is least at the transform the targets were r
   // A single candidate (run serially, the renderer parallel inside) scores exactly as in a population.
   CHECK(objective.evaluate({xs[3]})[0] == Approx(costs[3]).epsilon(1e-12));
 }
+
+TEST_CASE("edge objective, colour domain: lit renders, least at the transform the target frames were lit with") {
+  // Target frames are the renderer's own shading lit from the camera (what a textureless phantom would look like),
+  // times an exposure gain of 3 that the log makes irrelevant.
+  Scene scene;
+  std::vector<cv::Mat> frames;
+  {
+    c3reg::EdgeObjective depth_objective = scene.objective(scene.T_world_model);
+    for (std::size_t k = 0; k < scene.T_world_camera.size(); ++k) {
+      c3reg::RenderResult r;
+      c3reg::KeyframeFeatures f;
+      depth_objective.render_keyframe(scene.T_world_model, k, &r, &f);
+      cv::Mat lit;
+      c3reg::EdgeObjective colour(scene.renderer, scene.loss, scene.camera, cv::Mat(), c3reg::EdgeSettings{},
+                                  scene.T_world_camera, scene.target, scene.T_world_model, scene.half_range, 1,
+                                  c3reg::FeatureDomain::Colour);
+      frames.push_back(colour.rendered_image(r, &lit) * 3.0);
+    }
+  }
+  c3reg::EdgeSettings edges;
+  edges.sigma_px = 2;
+  // The box at 40 mm before the wall at 60 mm is an intensity ratio of (60/40)² = 2.25 (log 0.81, 0.41 per pixel):
+  // a gentler step than the defaults keep, which want a colon fold's rim against its dark far side.
+  edges.intensity_canny_low = 0.15;
+  edges.intensity_canny_high = 0.3;
+  c3reg::EdgeObjective objective(scene.renderer, scene.loss, scene.camera, cv::Mat(), edges, scene.T_world_camera,
+                                 frames, scene.T_world_model, scene.half_range, 1, c3reg::FeatureDomain::Colour);
+  CHECK(objective.render_outputs() == (c3reg::kRenderDepth | c3reg::kRenderShading));
+  // The box's outline is an edge of the lit frame (brighter box in front of the far wall, inverse square).
+  CHECK(cv::countNonZero(objective.keyframes()[1].target.edges) > 100);
+  std::vector<Eigen::VectorXd> xs{Eigen::VectorXd::Zero(6)};
+  for (int i = 0; i < 6; ++i) {
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(6);
+    x[i] = 0.3;
+    xs.push_back(x);
+  }
+  const std::vector<double> costs = objective.evaluate(xs);
+  for (std::size_t i = 1; i < costs.size(); ++i) {
+    INFO("candidate " << i);
+    CHECK(costs[i] > costs[0]);
+  }
+}
+
+TEST_CASE("edge objective, colour domain: a loss that reads depth is refused") {
+  Scene scene;
+  struct DepthReader : c3reg::EdgeProductLoss {
+    unsigned needs() const override { return c3reg::kNeedDepth; }
+  } depth_loss;
+  CHECK_THROWS_WITH(c3reg::EdgeObjective(scene.renderer, depth_loss, scene.camera, cv::Mat(), c3reg::EdgeSettings{},
+                                         scene.T_world_camera, scene.target, scene.T_world_model, scene.half_range, 1,
+                                         c3reg::FeatureDomain::Colour),
+                    Catch::Contains("colour domain"));
+}

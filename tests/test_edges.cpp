@@ -261,3 +261,38 @@ TEST_CASE("edges: bad settings and inputs are refused with the field's name", "[
   depth.convertTo(depth_64f, CV_64F);
   CHECK_THROWS_AS(c3reg::compute_edge_features(depth_64f, valid, {}, kAll, &f), c3reg::Error);
 }
+
+TEST_CASE("intensity edges: a shadow step is one column, exposure and slow falloff change nothing", "[edges]") {
+  // A fold's rim against the darker wall behind it: intensity 0.75 -> 0.15 (ratio 5, log step 1.61, 0.80 per
+  // pixel for the normalized Sobel, above the high threshold 0.7).
+  const cv::Mat valid = all_valid(120, 80);
+  const cv::Mat step = step_depth(120, 80, 60, 0.75f, 0.15f);  // the helper only fills two values
+  KeyframeFeatures f;
+  c3reg::compute_intensity_edge_features(step, valid, {}, c3reg::kNeedEdges | c3reg::kNeedBlurredEdges, &f);
+  CHECK(cv::countNonZero(f.edges) == 80);
+  CHECK(f.depth_mm.empty());
+  // Exposure is a gain: an offset of the log, so the edges are the same pixels.
+  KeyframeFeatures brighter;
+  const cv::Mat step_bright = step * 2.5;
+  c3reg::compute_intensity_edge_features(step_bright, valid, {}, c3reg::kNeedEdges, &brighter);
+  CHECK(differing_pixels(brighter.edges, f.edges) == 0);
+  // A texture-like weak step (ratio 1.3, log 0.26 over one pixel) stays below the thresholds.
+  KeyframeFeatures weak;
+  c3reg::compute_intensity_edge_features(step_depth(120, 80, 60, 0.5f, 0.65f), valid, {}, c3reg::kNeedEdges, &weak);
+  CHECK(cv::countNonZero(weak.edges) == 0);
+  // The light's falloff across the image (inverse square from 20 to 80 mm) is smooth: no edge.
+  cv::Mat falloff(80, 120, CV_32F);
+  for (int x = 0; x < 120; ++x) {
+    const float r = 20.f + 60.f * x / 119.f;
+    falloff.col(x).setTo(400.f / (r * r));
+  }
+  KeyframeFeatures smooth;
+  c3reg::compute_intensity_edge_features(falloff, valid, {}, c3reg::kNeedEdges, &smooth);
+  CHECK(cv::countNonZero(smooth.edges) == 0);
+  // Black (or no hit) is clamped at one 8-bit step, so the log stays finite and an unlit frame has no edges.
+  KeyframeFeatures black;
+  c3reg::compute_intensity_edge_features(cv::Mat::zeros(80, 120, CV_32F), valid, {}, c3reg::kNeedBlurredEdges, &black);
+  CHECK(cv::countNonZero(black.blurred_edges) == 0);
+  CHECK_THROWS_AS(c3reg::compute_intensity_edge_features(cv::Mat::zeros(80, 120, CV_8U), valid, {}, c3reg::kNeedEdges, &f),
+                  c3reg::Error);
+}

@@ -24,8 +24,8 @@ reference:
     complex: [0.070, 0.089]
 quick:
   sequences:
-    synth: {count: 1, frames: 40, scale: 0.2}
+    synth: {count: 1, frames: 30, scale: 0.2}
   set:
     registration.scales: [0.25, 0.5]
-    optimizer: [{plugin: cmaes, population: 24, sigma0: 0.1, max_generations: 15},
-                {plugin: cmaes, population: 12, sigma0: 0.3, max_generations: 10}]
+    optimizer: [{plugin: cmaes, population: 16, sigma0: 0.1, max_generations: 10},
+                {plugin: cmaes, population: 8, sigma0: 0.3, max_generations: 6}]

@@ -25,10 +25,11 @@ struct EdgeSettings {
   int border_erosion_px = 4;   // for make_valid_mask: must exceed the Canny footprint at the mask border (~2 px)
   bool log_depth = true;       // Canny on log depth: a global scale error of predicted depth becomes an offset
   // The colour domain (the paper's baseline): Canny thresholds on the per-pixel derivative of log linear intensity,
-  // so that exposure (a global gain) does not matter, as log depth makes depth scale not matter. A fold's rim
-  // against the darker wall behind it is an intensity ratio of 2-4 (log 0.7-1.4, about half that per pixel), but
-  // so are the mucosa's vessels: at 0.1/0.25 the synthetic frames' vessels gave most target edges, at 0.35/0.7
-  // mostly fold contours remain (judged on overlays of the synthetic frames; texture is what this domain fights).
+  // so that exposure (a global gain) does not matter, as log depth makes depth scale not matter. A sharp step of
+  // intensity ratio q reads log(q)/2 per pixel: the high threshold 0.7 wants q > 4, a fold's rim (20 mm) against
+  // its far side (50 mm and more, inverse square). The mucosa's vessels are steps of 2-3 too: at 0.1/0.25 they gave
+  // most target edges of the synthetic frames, at 0.35/0.7 mostly fold contours remain (judged on overlays of
+  // synthetic frames; texture is what this domain fights).
   double intensity_canny_low = 0.35;
   double intensity_canny_high = 0.70;
 };
