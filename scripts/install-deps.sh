@@ -10,6 +10,7 @@ packages=(
   libtinyobjloader-dev # Wavefront OBJ parsing
   libopenexr-dev       # lossless float ground truth (rendergt --exr)
   libnlopt-dev         # the nlopt optimizer plugin (BOBYQA, Nelder-Mead, CRS, ...)
+  libceres-dev         # the ceres optimizer plugin (L-BFGS/BFGS line search, the polish after CMA-ES)
   libcli11-dev         # command-line parsing
   catch2               # the test suite
 )
