@@ -7,6 +7,7 @@
 #include "c3reg/atomic_file.h"
 #include "c3reg/error.h"
 #include "c3reg/loss.h"
+#include "c3reg/optimizer.h"
 
 namespace c3reg {
 
@@ -205,9 +206,18 @@ RunConfig resolve_run_config(Config config, const Registry& registry) {
     fail(config.where("optimizer", optimizer) + ": 'optimizer' lists " + std::to_string(optimizer.size()) +
          " stages but registration.scales has " + std::to_string(n_stages) + "; give one optimizer per scale, or one for all");
   run.optimizer_stages.resize(n_stages);
-  for (std::size_t i = 0; i < n_stages; ++i)
-    component(ComponentKind::Optimizer, run.optimizer_is_list ? "optimizer." + std::to_string(i + 1) : "optimizer",
-              run.optimizer_is_list ? optimizer[i] : optimizer, "cmaes", &run.optimizer_stages[i]);
+  for (std::size_t i = 0; i < n_stages; ++i) {
+    const std::string path = run.optimizer_is_list ? "optimizer." + std::to_string(i + 1) : "optimizer";
+    const YAML::Node node = run.optimizer_is_list ? optimizer[i] : optimizer;
+    component(ComponentKind::Optimizer, path, node, "cmaes", &run.optimizer_stages[i]);
+    // Made once here, so a combination its constructor refuses (e.g. ceres' BFGS with ARMIJO) is a config error
+    // now, not after the data are loaded or an earlier stage has run. Optimizers are cheap to make.
+    try {
+      registry.create<Optimizer>(run.optimizer_stages[i].name, run.optimizer_stages[i].params);
+    } catch (const Error& e) {
+      fail(config.where(path, node) + ": '" + path + "': " + e.what());
+    }
+  }
   run.config = std::move(config);
   return run;
 }
