@@ -92,7 +92,7 @@ void apply_synth_field(const std::string& where, const std::string& field, const
     s->trajectory = value;
   } else if (field == "texture") s->texture = value;
   else if (field == "scale") s->image_scale = number(0.05, 1);
-  else if (field == "phantom_length_mm") s->phantom_length_mm = number(40, 2000);
+  else if (field == "phantom_length_mm") s->phantom_length_mm = number(0, 2000);
   else {
     std::string near = nearest_name(field, kSynthFields);
     fail(where + ": unknown synthetic-set field '" + field + "'" + (near.empty() ? "" : "; did you mean '" + near + "'?"));

@@ -33,21 +33,23 @@ std::vector<std::string> make_synth_set(const std::string& data_dir, const Synth
   std::vector<std::string> configs;
   for (int i = 0; i < s.count; ++i) {
     const long seed = s.first_seed + i;
+    SequenceSynthSettings q;
+    const double length_mm = s.phantom_length_mm > 0 ? s.phantom_length_mm
+                                                     : 150.0 + q.speed_mm_s * s.frames / q.frame_rate_hz;
     const std::string dir = synth_set_sequence_dir(data_dir, s, i);
     configs.push_back(join_path(dir, "config.yaml"));
     if (std::filesystem::exists(join_path(dir, "gt.yaml"))) continue;
     // The phantom depends on the seed and length only: every trajectory and texture of a seed shares it.
     const std::string phantoms = join_path(data_dir, "phantoms");
     const std::string phantom = join_path(phantoms, "phantom-seed" + std::to_string(seed) + "-" +
-                                                        scale_text(s.phantom_length_mm) + "mm.obj");
+                                                        scale_text(length_mm) + "mm.obj");
     if (!std::filesystem::exists(phantom)) {
       make_dirs(phantoms);
       PhantomSettings ps;
       ps.seed = static_cast<uint64_t>(seed);
-      ps.length_mm = s.phantom_length_mm;
+      ps.length_mm = length_mm;
       save_obj(make_colon_phantom(ps), phantom);
     }
-    SequenceSynthSettings q;
     q.mesh_path = phantom;
     q.out_dir = dir;
     q.overwrite = true;  // only a sequence without gt.yaml gets here: an interrupted one is made anew

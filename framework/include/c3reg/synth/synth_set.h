@@ -19,7 +19,7 @@ struct SynthSetSettings {
   std::string trajectory = "moderate";
   std::string texture = "heldout";  // the appearance no other config uses
   double image_scale = 1;
-  double phantom_length_mm = 150;
+  double phantom_length_mm = 0;  // 0 = long enough for the frames: 150 mm plus the camera's travel
 };
 
 // Folder of sequence i inside data_dir (made or not): <trajectory>-<frames>f-x<scale>-<texture>/seed<seed>.
