@@ -2,9 +2,8 @@
 # same 10 synthetic sequences of 200 frames, same seeds and same perturbed starts, K = 5.
 #   c3reg sweep configs/paper/table3_losses.yaml --out results/table3 --data results/sequences
 #   c3reg sweep configs/paper/table3_losses.yaml --quick --out results/table3-quick     (minutes; what the tests run)
-# Sequences are made on first use (c3reg synth set makes the same ones) at half resolution (675 x 540), which keeps
-# the three paper sweeps within a few hours on 2 cores; registration then runs the pipeline of `c3reg synth`'s
-# config: CMA-ES (100 samples, sigma 0.1) at 1/8 scale, then smaller CMA-ES stages at 1/4 and 1/2.
+# Sequences are made on first use (c3reg synth set makes the same ones) at half resolution (675 x 540), which,
+# with the schedule below, keeps the three paper sweeps near 4 hours on 2 cores.
 name: table3_losses
 description: >-
   Table 3 of Bobrow et al. 2023: depth-domain losses (L1, L2, NCC, GC of rendered against target depth) and
@@ -15,6 +14,13 @@ sequences:
 set:
   keyframes.K: 5
   registration.write_overlays: false
+  # The pipeline of `c3reg synth`'s config (the paper's CMA-ES, 100 samples, sigma 0.1, at 1/8 scale; smaller
+  # CMA-ES stages at 1/4 and 1/2 about its result), with the later stages capped at 25 generations: 35 s a run
+  # instead of 60 s (2-core EPYC VM), which keeps the three sweeps near 4 hours on 2 cores.
+  registration.scales: [0.125, 0.25, 0.5]
+  optimizer: [{plugin: cmaes, population: 100, sigma0: 0.1, tol_sigma: 0.01},
+              {plugin: cmaes, population: 24, sigma0: 0.3, tol_sigma: 0.005, max_generations: 25},
+              {plugin: cmaes, population: 12, sigma0: 0.3, tol_sigma: 0.005, max_generations: 25}]
 axes:
   loss: [depth_l1, depth_l2, depth_ncc, depth_gc, edge_l1, edge_l2, edge_dice, edge_ncc, edge_product]
 seeds: [1]

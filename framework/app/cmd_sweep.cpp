@@ -23,6 +23,9 @@ void add_sweep_command(CLI::App& app, Action* action) {
   cmd->add_option("--jobs", args->options.jobs, "Registrations at once (default: one per core)")->check(CLI::Range(1, 1024));
   cmd->add_option("--threads-per-run", args->options.threads_per_run, "Threads of each registration (default: cores / jobs)")
       ->check(CLI::Range(1, 1024));
+  cmd->add_option("--max-sequences", args->options.max_sequences,
+                  "Only the first N sequences (a partial run; the same runs as the whole sweep's)")
+      ->check(CLI::Range(1, 100000));
   cmd->add_flag("--dry-run", args->options.dry_run, "Check the sweep and list its runs; run nothing");
   cmd->add_option("--plugin-path", args->plugin_paths, "Extra plugin folder (repeatable)");
   cmd->callback([action, args]() {

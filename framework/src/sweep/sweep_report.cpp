@@ -145,6 +145,8 @@ std::string summary_markdown(const SweepSpec& spec, const std::vector<RunRecord>
     out << "- sequences: " << spec.synth.count << " synthetic, " << spec.synth.frames << " frames, trajectory "
         << spec.synth.trajectory << ", texture " << spec.synth.texture << ", image scale " << num(spec.synth.image_scale)
         << " (first seed " << spec.synth.first_seed << "), unless an axis changes them\n";
+  if (info.max_sequences > 0)
+    out << "- **partial:** only the first " << info.max_sequences << " sequences of the sweep (`--max-sequences`)\n";
   out << "\nErrors are the paper's equation 8 against the ground truth: rotation in degrees, translation in mm. "
          "Mean, median and standard deviation over the cell's finished runs; [min, max] beside.\n\n";
   const bool has_ref = !spec.reference.cells.empty();

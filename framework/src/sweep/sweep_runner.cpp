@@ -140,8 +140,14 @@ SweepOutcome run_sweep(const SweepSpec& spec, const Registry& registry, const Sw
   const std::string data_dir = options.data_dir.empty() ? join_path(options.out_dir, "sequences") : options.data_dir;
   std::map<std::string, std::vector<std::string>> made;
   auto configs_of = [&](const std::vector<std::size_t>& cell) {
-    if (!spec.synthetic) return spec.sequence_configs;
-    const synth::SynthSetSettings s = cell_synth_settings(spec, cell);
+    if (!spec.synthetic) {
+      std::vector<std::string> configs = spec.sequence_configs;
+      if (options.max_sequences > 0 && configs.size() > static_cast<std::size_t>(options.max_sequences))
+        configs.resize(static_cast<std::size_t>(options.max_sequences));
+      return configs;
+    }
+    synth::SynthSetSettings s = cell_synth_settings(spec, cell);
+    if (options.max_sequences > 0) s.count = std::min(s.count, options.max_sequences);
     const std::string key = synth::synth_set_sequence_dir(data_dir, s, 0);
     auto it = made.find(key);
     if (it != made.end()) return it->second;
@@ -192,7 +198,9 @@ SweepOutcome run_sweep(const SweepSpec& spec, const Registry& registry, const Sw
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const int jobs = std::max(1, std::min<int>(options.jobs > 0 ? options.jobs : cores, std::max<std::size_t>(1, pending.size())));
   const int threads = options.threads_per_run > 0 ? options.threads_per_run : std::max(1, cores / jobs);
-  log << "c3reg sweep " << spec.name << (spec.quick ? " (quick profile)" : "") << ": " << runs.size() << " runs ("
+  log << "c3reg sweep " << spec.name << (spec.quick ? " (quick profile)" : "")
+      << (options.max_sequences > 0 ? " (first " + std::to_string(options.max_sequences) + " sequences)" : "") << ": "
+      << runs.size() << " runs ("
       << outcome.finished_before << " finished before), " << jobs << " at once with " << threads << " thread"
       << (threads > 1 ? "s" : "") << " each\n" << std::flush;
   if (options.dry_run) {
@@ -207,6 +215,7 @@ SweepOutcome run_sweep(const SweepSpec& spec, const Registry& registry, const Sw
   info.commit = C3REG_GIT_COMMIT;
   info.jobs = jobs;
   info.threads_per_run = threads;
+  info.max_sequences = options.max_sequences;
   {
     YAML::Node record;
     record["sweep_file"] = spec.path;
@@ -218,6 +227,7 @@ SweepOutcome run_sweep(const SweepSpec& spec, const Registry& registry, const Sw
     record["jobs"] = jobs;
     record["threads_per_run"] = threads;
     record["data_dir"] = data_dir;
+    record["max_sequences"] = options.max_sequences;
     record["spec"] = spec.resolved;
     AtomicFile f(join_path(options.out_dir, "sweep.yaml"));
     f.write("# c3reg sweep record: the sweep file as run (quick profile merged), and where.\n" + yaml_text(record));

@@ -37,6 +37,7 @@ struct SweepRecordInfo {
   double wall_time_s = 0;   // this invocation
   double run_time_s = 0;    // sum of every finished run's wall time (also those of earlier invocations)
   int jobs = 0, threads_per_run = 0;
+  int max_sequences = 0;  // > 0: a partial run of the sweep (its first N sequences)
 };
 std::string summary_markdown(const SweepSpec& spec, const std::vector<RunRecord>& records, const SweepRecordInfo& info,
                              const std::vector<std::string>& plot_files);

@@ -19,6 +19,8 @@ struct SweepOptions {
   int threads_per_run = 0;     // 0 = cores / jobs (at least 1)
   std::string program;         // the c3reg executable that runs each registration; "" = this program
   bool dry_run = false;        // check and list the runs, run none
+  int max_sequences = 0;       // > 0: only the first N sequences (of the list, or of each synthetic set): the same
+                               // runs as the whole sweep's, so finishing it later in the same folder keeps them
 };
 
 struct SweepOutcome {
