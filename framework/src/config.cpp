@@ -213,4 +213,15 @@ std::string yaml_text(const YAML::Node& node) {
   return std::string(e.c_str()) + "\n";
 }
 
+YAML::Node load_yaml_file(const std::string& path, const std::string& what) {
+  if (!path_exists(path)) fail(path + ": no such " + what);
+  try {
+    return YAML::LoadFile(path);
+  } catch (const YAML::ParserException& e) {
+    fail_at(path, e.mark.line + 1, "YAML syntax error: " + e.msg);
+  } catch (const YAML::Exception& e) {
+    fail(path + ": cannot read the " + what + ": " + e.msg);
+  }
+}
+
 }  // namespace c3reg

@@ -4,25 +4,13 @@
 #include <yaml-cpp/yaml.h>
 
 #include "c3reg/atomic_file.h"
+#include "c3reg/config.h"
 #include "c3reg/error.h"
 #include "c3reg/transform.h"
 
 namespace c3reg {
 
 namespace {
-
-YAML::Node load_yaml(const std::string& path) {
-  if (!path_exists(path)) fail(path + ": no such file");
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::ParserException& e) {
-    fail_at(path, e.mark.line + 1, "YAML syntax error: " + e.msg);
-  } catch (const YAML::Exception& e) {
-    fail(path + ": cannot read: " + e.what());
-  }
-  return root;
-}
 
 Eigen::Isometry3d transform_from_node(const std::string& path, const std::string& key, const YAML::Node& node) {
   try {
@@ -51,7 +39,7 @@ Eigen::Isometry3d read_transform_file(const std::string& path, const std::string
 
 Eigen::Isometry3d read_transform_file(const std::string& path, const std::vector<std::string>& keys,
                                       std::string* found_key) {
-  const YAML::Node root = load_yaml(path);
+  const YAML::Node root = load_yaml_file(path, "file");
   std::string names;
   for (const auto& key : keys) {
     if (const YAML::Node node = root[key]) {

@@ -56,6 +56,10 @@ Params resolve_component(const Config& config, const Registry& registry, Compone
 // YAML text of params as a mapping (for the resolved config written beside every result).
 YAML::Node params_to_yaml(const Params& params, const std::vector<ParamSpec>& specs);
 
+// Reads a YAML file c3reg is given or wrote (a sweep, a result, a record): an Error naming it when it is missing
+// ("PATH: no such WHAT"), FILE:LINE on a syntax error, and the parser's reason otherwise.
+YAML::Node load_yaml_file(const std::string& path, const std::string& what);
+
 // A node as block YAML ending in a newline, for the files c3reg writes (configs, gt.yaml, records). Doubles put
 // into a Node already carry yaml-cpp's 17 significant digits (0.1 is written 0.10000000000000001), so every value
 // reads back exactly.

@@ -94,12 +94,7 @@ void check_output_folder(const std::string& dir, const YAML::Node& settings, boo
            "it anyway)");
     return;
   }
-  YAML::Node earlier;
-  try {
-    earlier = YAML::LoadFile(record);
-  } catch (const YAML::Exception& e) {
-    fail(record + ": cannot read the earlier render's record: " + e.what());
-  }
+  const YAML::Node earlier = load_yaml_file(record, "record of the earlier render");
   if (yaml_text(earlier["settings"]) != yaml_text(settings) && !overwrite)
     fail(record + ": this folder holds ground truth rendered with other settings ('" +
          first_difference(settings, earlier["settings"]) +

@@ -11,6 +11,7 @@
 
 #include "c3reg/atomic_file.h"
 #include "c3reg/chart.h"
+#include "c3reg/config.h"
 #include "c3reg/error.h"
 #include "c3reg/image_io.h"
 #include "c3reg/transform.h"
@@ -58,12 +59,7 @@ const char* run_status_name(RunRecord::Status status) {
 }
 
 void read_run_result(const std::string& result_yaml, RunRecord* record) {
-  YAML::Node result;
-  try {
-    result = YAML::LoadFile(result_yaml);
-  } catch (const YAML::Exception& e) {
-    fail(result_yaml + ": cannot read the run's result: " + e.msg);
-  }
+  const YAML::Node result = load_yaml_file(result_yaml, "run result");
   record->status = RunRecord::Status::Succeeded;
   record->loss_final = result["loss_final"].as<double>(kNaN);
   record->wall_time_s = result["wall_time_s"].as<double>(kNaN);

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "c3reg/atomic_file.h"
+#include "c3reg/config.h"
 #include "c3reg/error.h"
 #include "c3reg/params.h"
 
@@ -157,19 +158,11 @@ SweepAxis parse_axis(const std::string& path, const std::string& name, const YAM
 }  // namespace
 
 SweepSpec load_sweep_spec(const std::string& path, bool quick) {
-  if (!path_exists(path)) fail(path + ": no such sweep file");
+  YAML::Node root = load_yaml_file(path, "sweep file");
   SweepSpec spec;
   spec.path = path;
   spec.dir = parent_dir(path);
   spec.quick = quick;
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::ParserException& e) {
-    fail_at(path, e.mark.line + 1, "YAML syntax error: " + e.msg);
-  } catch (const YAML::Exception& e) {
-    fail(path + ": cannot read the sweep file: " + e.msg);
-  }
   if (!root.IsMap()) fail_at(path, 1, "expected a mapping (name:, sequences:, axes:, ...)");
   check_keys(path, root, {"name", "description", "sequences", "set", "axes", "seeds", "plots", "reference", "quick"},
              "the sweep file");
