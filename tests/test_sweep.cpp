@@ -239,3 +239,22 @@ TEST_CASE("paper configs: the quick profiles of Table 3, the keyframe figure and
   CHECK(fs::exists(data + "/simple-30f-x0.2-heldout/seed101/gt.yaml"));
   CHECK(fs::exists(data + "/complex-30f-x0.2-heldout/seed101/gt.yaml"));
 }
+
+TEST_CASE("sweep: an output folder that is not this sweep's is refused, and left as it was", "[sweep][bad_input]") {
+  c3reg_test::TempDir dir("sweep_foreign");
+  c3reg_test::write_file(dir / "s.yaml", "name: s\nsequences: [" + c3reg_test::small_sequence_dir() +
+                                             "/config.yaml]\nset: {registration.scales: [0.5]}\n");
+  fs::create_directories(dir / "out");
+  c3reg_test::write_file(dir / "out/notes.txt", "mine");
+  auto r = c3reg_test::run_c3reg("sweep " + (dir / "s.yaml") + " --out " + (dir / "out") + " --dry-run");
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.output, Catch::Contains("not a sweep's folder"));
+  CHECK(read_text(dir / "out/notes.txt") == "mine");
+  CHECK(!fs::exists(dir / "out/runs.csv"));
+  // Another sweep's folder is refused by name.
+  fs::create_directories(dir / "other");
+  c3reg_test::write_file(dir / "other/sweep.yaml", "spec: {name: table3_losses}\n");
+  r = c3reg_test::run_c3reg("sweep " + (dir / "s.yaml") + " --out " + (dir / "other") + " --dry-run");
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.output, Catch::Contains("holds the sweep 'table3_losses'"));
+}

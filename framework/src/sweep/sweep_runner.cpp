@@ -9,6 +9,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -46,7 +47,7 @@ extern "C" void on_sweep_interrupt(int signal_number) {
 std::string self_program() {
   std::error_code ec;
   auto p = std::filesystem::read_symlink("/proc/self/exe", ec);
-  if (ec) fail("sweep: cannot find this program's path (/proc/self/exe); pass --program");
+  if (ec) fail("sweep: cannot find this program's path (/proc/self/exe) to run the registrations with");
   return p.string();
 }
 
@@ -135,6 +136,18 @@ SweepOutcome run_sweep(const SweepSpec& spec, const Registry& registry, const Sw
   const auto t_start = Clock::now();
   if (options.out_dir.empty()) fail("sweep: no output folder (--out)");
   check_sweep_overrides(spec, registry);
+  // A folder is a sweep's own or new: never write runs.csv and summaries over somebody's files.
+  if (path_exists(options.out_dir)) {
+    const std::string record = join_path(options.out_dir, "sweep.yaml");
+    if (path_exists(record)) {
+      const YAML::Node old = load_yaml_file(record, "sweep record");
+      const std::string old_name = old["spec"] && old["spec"]["name"] ? old["spec"]["name"].Scalar() : "";
+      if (old_name != spec.name)
+        fail(options.out_dir + ": holds the sweep '" + old_name + "', not '" + spec.name + "'; use another --out");
+    } else if (!std::filesystem::is_empty(options.out_dir)) {
+      fail(options.out_dir + ": exists and is not a sweep's folder (no sweep.yaml); use a new or empty --out");
+    }
+  }
 
   // The sequences: a list of configs, or the synthetic set of each cell (made once, shared between cells).
   const std::string data_dir = options.data_dir.empty() ? join_path(options.out_dir, "sequences") : options.data_dir;
@@ -182,7 +195,7 @@ SweepOutcome run_sweep(const SweepSpec& spec, const Registry& registry, const Sw
     const std::string dir = join_path(runs_dir, run.id);
     const std::string recorded = join_path(dir, "run.yaml");
     if (path_exists(recorded)) {
-      YAML::Node old = YAML::LoadFile(recorded);
+      const YAML::Node old = load_yaml_file(recorded, "run record");
       if (yaml_text(old) != yaml_text(run_yaml(run)))
         fail("sweep: " + recorded + " was planned with other settings than this sweep's run of that name; use another "
              "--out, or remove the folder");
@@ -196,7 +209,8 @@ SweepOutcome run_sweep(const SweepSpec& spec, const Registry& registry, const Sw
     }
   }
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  const int jobs = std::max(1, std::min<int>(options.jobs > 0 ? options.jobs : cores, std::max<std::size_t>(1, pending.size())));
+  const int jobs = std::max(1, std::min({options.jobs > 0 ? options.jobs : cores, kMaxChildren,
+                                         static_cast<int>(std::max<std::size_t>(1, pending.size()))}));
   const int threads = options.threads_per_run > 0 ? options.threads_per_run : std::max(1, cores / jobs);
   log << "c3reg sweep " << spec.name << (spec.quick ? " (quick profile)" : "")
       << (options.max_sequences > 0 ? " (first " + std::to_string(options.max_sequences) + " sequences)" : "") << ": "
