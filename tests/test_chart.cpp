@@ -388,3 +388,17 @@ TEST_CASE("chart: other image sizes keep the plot inside and the background whit
     CHECK(image.at<cv::Vec3b>(size.height - 1, size.width - 1) == cv::Vec3b(255, 255, 255));
   }
 }
+
+TEST_CASE("chart lines: whole x values (counts such as K) get whole ticks", "[chart]") {
+  Series s;
+  s.y = {1.0, 0.6, 0.5};
+  const Layout whole = layout(line_chart({1, 3, 5}, {s}), 960, 600);
+  REQUIRE(whole.x_ticks.size() >= 2);
+  for (double t : whole.x_ticks) CHECK(t == std::round(t));
+  CHECK(whole.x_step == 1);
+  CHECK(whole.x_ticks.front() <= 1);
+  CHECK(whole.x_ticks.back() >= 5);
+  // Fractional x keeps the 1-2-5 ticks between whole numbers.
+  const Layout fractional = layout(line_chart({1, 1.5, 2}, {s}), 960, 600);
+  CHECK(fractional.x_step < 1);
+}

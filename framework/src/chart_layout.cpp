@@ -202,8 +202,14 @@ Layout layout(const LineChart& chart, int width_px, int height_px) {
   Range x{chart.x.front(), chart.x.back()};
   x = widened(x, false);
   // As many ticks as fit with their labels two gaps apart, at most 12.
+  // Counts (K = 1, 3, 5) read wrong at 1.5 or 2.5: when every x is whole, ticks are too.
+  const bool whole_x = std::all_of(chart.x.begin(), chart.x.end(), [](double v) { return v == std::round(v); });
   for (int max_ticks = 12;; --max_ticks) {
     L.x_ticks = nice_ticks(x.lo, x.hi, max_ticks);
+    if (whole_x && L.x_ticks[1] - L.x_ticks[0] < 1) {
+      L.x_ticks.clear();
+      for (double t = std::floor(x.lo); t <= std::ceil(x.hi); ++t) L.x_ticks.push_back(t);
+    }
     L.x_step = L.x_ticks[1] - L.x_ticks[0];
     const double span = L.x_ticks.back() - L.x_ticks.front();
     L.x = Axis{L.x_ticks.front() - kLineXPadding * span, L.x_ticks.back() + kLineXPadding * span, false,
