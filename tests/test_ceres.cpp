@@ -12,6 +12,7 @@
 #include "c3reg/error.h"
 #include "c3reg/plugin.h"
 #include "ceres_optimizer.h"
+#include "stage_runs.h"
 #include "test_fixture_sequence.h"
 #include "test_helpers.h"
 
@@ -236,16 +237,10 @@ TEST_CASE("ceres: an unknown method is refused with the nearest name, and ARMIJO
 TEST_CASE("stages: a ceres stage after CMA-ES lowers the loss CMA-ES alone reached", "[ceres][optimizer]") {
   // The same first stage in both runs (same seed, same scale, deterministic), then a ceres stage at that scale
   // from the first stage's result in the second.
-  const std::string seq = c3reg_test::small_sequence_dir();
   const std::string out = c3reg_test::scratch_dir("ceres_stages");
   const std::string cmaes = "{plugin: cmaes, population: 16, max_generations: 15}";
   auto run = [&](const std::string& name, const std::string& scales, const std::string& optimizer) {
-    const auto r = c3reg_test::run_c3reg("register " + seq + "/config.yaml --out " + out + "/" + name + " --quiet" +
-                                         " --set 'registration.scales=" + scales + "'" +
-                                         " --set 'optimizer=" + optimizer + "'");
-    INFO(r.output);
-    REQUIRE(r.exit_code == 0);
-    return YAML::LoadFile(out + "/" + name + "/result.yaml");
+    return c3reg_test::register_small_sequence(out, name, scales, optimizer);
   };
   const YAML::Node one = run("one", "[0.5]", cmaes);
   const YAML::Node two = run("two", "[0.5, 0.5]", "[" + cmaes + ", {plugin: ceres, max_evaluations: 150}]");

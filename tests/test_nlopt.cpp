@@ -10,6 +10,7 @@
 #include "c3reg/plugin.h"
 #include "c3reg/run_config.h"
 #include "nlopt_optimizer.h"
+#include "stage_runs.h"
 #include "test_fixture_sequence.h"
 #include "test_helpers.h"
 
@@ -82,16 +83,10 @@ TEST_CASE("nlopt: an algorithm name NLopt does not have is refused with the near
 TEST_CASE("stages: BOBYQA after CMA-ES lowers the loss CMA-ES alone reached (global, then local)", "[nlopt][optimizer]") {
   // The same first stage in both runs (same seed, same scale, deterministic), then a local NLopt stage at that
   // scale in the second: its start is the first stage's result, so it can only keep or lower the loss.
-  const std::string seq = c3reg_test::small_sequence_dir();
   const std::string out = c3reg_test::scratch_dir("stages");
   const std::string cmaes = "{plugin: cmaes, population: 16, max_generations: 15}";
   auto run = [&](const std::string& name, const std::string& scales, const std::string& optimizer) {
-    const auto r = c3reg_test::run_c3reg("register " + seq + "/config.yaml --out " + out + "/" + name + " --quiet" +
-                                         " --set 'registration.scales=" + scales + "'" +
-                                         " --set 'optimizer=" + optimizer + "'");
-    INFO(r.output);
-    REQUIRE(r.exit_code == 0);
-    return YAML::LoadFile(out + "/" + name + "/result.yaml");
+    return c3reg_test::register_small_sequence(out, name, scales, optimizer);
   };
   const YAML::Node one = run("one", "[0.5]", cmaes);
   const YAML::Node two =

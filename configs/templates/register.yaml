@@ -28,12 +28,15 @@ edges:
   log_depth: true
   max_depth_mm: 100
   border_erosion_px: 4
+  intensity_canny_low: 0.35    # colour domain only: thresholds on the per-pixel derivative of log intensity
+  intensity_canny_high: 0.70
 registration:
   rotation_bound_rad: 0.1      # ± about T_initial (the paper)
   translation_bound_mm: 7.5
   scales: [0.125, 0.25, 0.5]   # one optimizer stage each, coarse to fine
   stage_shrink: 0.25           # each later stage searches a quarter of the bounds about the last result
   write_overlays: true
+  domain: depth                # depth (estimated vs rendered depth, the paper) or colour (grey frames vs Lambertian renders)
 camera:                        # the Olympus CF-HQ190L (configs/cameras/olympus_cf_hq190l.yaml explains the values)
   plugin: omni
   width_px: 1350
@@ -56,7 +59,7 @@ loss: edge_product             # the paper's proposed loss (or edge_ncc, edge_l1
 optimizer:                     # one per scale; the first is the paper's CMA-ES
   - {plugin: cmaes, population: 100, sigma0: 0.1, tol_sigma: 0.01}
   - {plugin: cmaes, population: 24, sigma0: 0.3, tol_sigma: 0.005}
-  - {plugin: cmaes, population: 12, sigma0: 0.3, tol_sigma: 0.005}
+  - {plugin: cmaes, population: 12, sigma0: 0.3, tol_sigma: 0.005}   # or {plugin: ceres} / {plugin: nlopt, algorithm: LN_BOBYQA}
 seed: 1
 threads: 0                     # 0 = all cores
 plugin_paths: []
