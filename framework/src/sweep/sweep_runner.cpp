@@ -44,11 +44,13 @@ extern "C" void on_sweep_interrupt(int signal_number) {
   _exit(128 + signal_number);
 }
 
+// The program to run each registration with: this very executable, through /proc/self/exe, which still runs the
+// binary this sweep started from when a rebuild has replaced the file on disk (the path would then name a new,
+// perhaps different, program, or none while the linker writes it).
 std::string self_program() {
-  std::error_code ec;
-  auto p = std::filesystem::read_symlink("/proc/self/exe", ec);
-  if (ec) fail("sweep: cannot find this program's path (/proc/self/exe) to run the registrations with");
-  return p.string();
+  if (access("/proc/self/exe", X_OK) != 0)
+    fail("sweep: cannot run this program again through /proc/self/exe, to run the registrations with");
+  return "/proc/self/exe";
 }
 
 Config override_config(const SweepSpec& spec, const std::vector<std::string>& overrides) {
