@@ -82,6 +82,9 @@ cv::Mat overlay_image(const cv::Mat& rgb, const KeyframeFeatures& target, const 
 Eigen::Isometry3d run_registration(const RunConfig& run, const Registry& registry, const RegisterOptions& options,
                                    std::ostream& log) {
   const auto t_start = Clock::now();
+  // `threads: N` caps every parallel region of the run, the renderer's own over one image included (a sweep runs
+  // several registrations side by side, one or two threads each).
+  if (run.threads > 0) omp_set_num_threads(run.threads);
   const SequenceSettings& seq = run.sequence;
   std::string out_dir = options.out_dir.empty() ? join_path(seq.dir, "registration") : options.out_dir;
   // Refuse an existing result before any work, so a long run never ends in "cannot write".

@@ -2,6 +2,8 @@
 // in parallel as coherent packets, and only the requested buffers written.
 #include "embree_renderer.h"
 
+#include <omp.h>
+
 #include <pmmintrin.h>
 #include <xmmintrin.h>
 
@@ -242,12 +244,15 @@ void occlusion_tile(int packet_width, RTCScene scene, const RayTable& rays, cons
 }
 
 // Runs fn(tile) over the image's tiles: in parallel, or on the calling thread alone inside an outer parallel region
-// (a population, or frames, scored in parallel).
+// (a population, or frames, scored in parallel). omp_get_level, not omp_in_parallel: an outer region of one
+// thread (a registration with threads: 1) is not "active", and a plain `omp parallel` would then fork a team of
+// every core for each render; on a loaded machine its barrier waits for descheduled threads (a sweep's runs, one
+// thread each, ran 5-9 times slower).
 template <class Fn>
 void for_each_tile(int rows, int cols, Fn fn) {
   const int tiles_x = (cols + kTileWidthPx - 1) / kTileWidthPx, tiles_y = (rows + kTileHeightPx - 1) / kTileHeightPx;
   const int tile_count = tiles_x * tiles_y;
-#pragma omp parallel
+#pragma omp parallel if (omp_get_level() == 0)
   {
     // Embree asks for flush-to-zero: denormals in the traversal are slow. Restored so the caller's maths is
     // untouched.
