@@ -246,8 +246,8 @@ void occlusion_tile(int packet_width, RTCScene scene, const RayTable& rays, cons
 // Runs fn(tile) over the image's tiles: in parallel, or on the calling thread alone inside an outer parallel region
 // (a population, or frames, scored in parallel). omp_get_level, not omp_in_parallel: an outer region of one
 // thread (a registration with threads: 1) is not "active", and a plain `omp parallel` would then fork a team of
-// every core for each render; on a loaded machine its barrier waits for descheduled threads (a sweep's runs, one
-// thread each, ran 5-9 times slower).
+// every core for each render; on a loaded machine its barrier waits for descheduled threads (a sweep's run, one
+// thread each and two side by side, took 120.5 s instead of 70.7 s).
 template <class Fn>
 void for_each_tile(int rows, int cols, Fn fn) {
   const int tiles_x = (cols + kTileWidthPx - 1) / kTileWidthPx, tiles_y = (rows + kTileHeightPx - 1) / kTileHeightPx;
