@@ -43,15 +43,14 @@ std::string folder_safe(const std::string& text) {
   return out.empty() ? "_" : out;
 }
 
-void check_keys(const std::string& where, const YAML::Node& map, const std::vector<std::string>& known,
+void check_keys(const std::string& path, const YAML::Node& map, const std::vector<std::string>& known,
                 const std::string& what) {
   for (const auto& kv : map) {
     const std::string key = kv.first.Scalar();
     if (std::find(known.begin(), known.end(), key) != known.end()) continue;
     std::string near = nearest_name(key, known), list;
     for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
-    (void)where;
-    fail(line_of(where, kv.first) + ": unknown key '" + key + "' in " + what +
+    fail(line_of(path, kv.first) + ": unknown key '" + key + "' in " + what +
          (near.empty() ? "" : "; did you mean '" + near + "'?") + " (valid keys: " + list + ")");
   }
 }
