@@ -28,6 +28,18 @@ EdgeObjective::EdgeObjective(const Renderer& renderer, const Loss& loss, const C
   if (domain_ == FeatureDomain::Colour && (needs_ & kNeedDepth))
     fail("the loss compares depth, which the colour domain does not have; use an edge loss");
   rays_ = make_ray_table(camera, scope_mask);
+  if (domain_ == FeatureDomain::Colour) {
+    // The scope's light sits at the lens, so a frame darkens with the square of the distance along the ray; that
+    // falloff is what makes a fold's far side dark behind its rim. r_ref only sets where the log is clamped, and a
+    // global gain is an offset in the log. Rays at or beyond 90° from the axis (gain 0) give no light.
+    constexpr float kReferenceRangeMm = 20.f;
+    light_gain_.create(rays_.height_px, rays_.width_px, CV_32F);
+    for (int v = 0; v < rays_.height_px; ++v)
+      for (int u = 0; u < rays_.width_px; ++u) {
+        const float ray_z = rays_.ray_camera[rays_.index(u, v)].z();
+        light_gain_.at<float>(v, u) = ray_z > 0 ? (kReferenceRangeMm * ray_z) * (kReferenceRangeMm * ray_z) : 0.f;
+      }
+  }
   cv::Mat mask = scope_mask.empty() ? cv::Mat(camera.height_px(), camera.width_px(), CV_8U, cv::Scalar(255)) : scope_mask;
   valid_ = make_valid_mask(mask, edges.border_erosion_px);
   // Edges are needed to blur them; depth losses read depth straight from the render.
@@ -117,20 +129,14 @@ unsigned EdgeObjective::render_outputs() const {
 
 const cv::Mat& EdgeObjective::rendered_image(const RenderResult& render, cv::Mat* lit) const {
   if (domain_ == FeatureDomain::Depth) return render.depth_mm;
-  // The scope's light sits at the lens, so a frame darkens with the square of the distance along the ray; that
-  // falloff is what makes a fold's far side dark behind its rim. Intensity = shading × (r_ref / range)², range =
-  // z / the ray's z; r_ref only sets where the log is clamped, and a global gain is an offset in the log.
-  constexpr float kReferenceRangeMm = 20.f;
+  // lit = shading · (r_ref / range)², range = z / ray z: the per-pixel part is light_gain_, made once.
   lit->create(render.shading.size(), CV_32F);
   for (int v = 0; v < lit->rows; ++v) {
     const float* z = render.depth_mm.ptr<float>(v);
     const float* shade = render.shading.ptr<float>(v);
+    const float* gain = light_gain_.ptr<float>(v);
     float* out = lit->ptr<float>(v);
-    for (int u = 0; u < lit->cols; ++u) {
-      const float ray_z = rays_.ray_camera[rays_.index(u, v)].z();
-      const float range = ray_z > 0 ? z[u] / ray_z : 0.f;
-      out[u] = z[u] > 0 && range > 0 ? shade[u] * (kReferenceRangeMm / range) * (kReferenceRangeMm / range) : 0.f;
-    }
+    for (int u = 0; u < lit->cols; ++u) out[u] = z[u] > 0 && gain[u] > 0 ? shade[u] * gain[u] / (z[u] * z[u]) : 0.f;
   }
   return *lit;
 }

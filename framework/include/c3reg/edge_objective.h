@@ -87,6 +87,7 @@ class EdgeObjective {
   Eigen::Vector3d pivot_model_mm_;  // mean keyframe camera position in the model frame at T_center
   int threads_;
   FeatureDomain domain_;
+  cv::Mat light_gain_;  // colour domain: (r_ref · ray z)² per pixel, so lit = shading · gain / z² (see rendered_image)
   mutable std::vector<Workspace> workspaces_;  // one per thread
 };
 
