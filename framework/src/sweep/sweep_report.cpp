@@ -257,9 +257,7 @@ std::vector<std::string> write_sweep_plots(const SweepSpec& spec, const std::vec
     }
     cv::Mat both;
     cv::hconcat(panels[0], panels[1], both);
-    const std::string name = "plot" + std::to_string(p + 1) + "_" + plot.type + "_" + plot.x + ".png";
-    std::string safe;
-    for (char c : name) safe += (std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == '-') ? c : '_';
+    const std::string safe = file_safe("plot" + std::to_string(p + 1) + "_" + plot.type + "_" + plot.x + ".png");
     write_image(join_path(dir, safe), both);
     files.push_back(safe);
   }

@@ -36,13 +36,6 @@ std::string yaml_value_text(const YAML::Node& node) {
   return out.c_str();
 }
 
-// A label fit for a folder name: letters, digits and . _ - stay, everything else becomes _.
-std::string folder_safe(const std::string& text) {
-  std::string out;
-  for (char c : text) out += (std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == '-') ? c : '_';
-  return out.empty() ? "_" : out;
-}
-
 void check_keys(const std::string& path, const YAML::Node& map, const std::vector<std::string>& known,
                 const std::string& what) {
   for (const auto& kv : map) {
@@ -263,6 +256,12 @@ SweepSpec load_sweep_spec(const std::string& path, bool quick) {
   return spec;
 }
 
+std::string file_safe(const std::string& text) {
+  std::string out;
+  for (char c : text) out += (std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == '-') ? c : '_';
+  return out.empty() ? "_" : out;
+}
+
 std::vector<std::vector<std::size_t>> sweep_cells(const SweepSpec& spec) {
   std::vector<std::vector<std::size_t>> cells{{}};
   for (const auto& axis : spec.axes) {
@@ -297,7 +296,7 @@ std::vector<SweepRun> expand_sweep(
   for (const auto& cell : sweep_cells(spec)) {
     std::string folder;
     for (std::size_t a = 0; a < cell.size(); ++a)
-      folder += folder_safe(spec.axes[a].name) + "=" + folder_safe(spec.axes[a].values[cell[a]].label) + "/";
+      folder += file_safe(spec.axes[a].name) + "=" + file_safe(spec.axes[a].values[cell[a]].label) + "/";
     const std::vector<std::string> configs = sequence_configs(cell);
     for (std::size_t i = 0; i < configs.size(); ++i)
       for (long seed : spec.seeds) {
@@ -309,7 +308,7 @@ std::vector<SweepRun> expand_sweep(
         // The sequence's folder name (seed101 for a synthetic set), else its position in the list.
         run.sequence_name = spec.synthetic ? std::filesystem::path(parent_dir(configs[i])).filename().string() : "seq" + std::to_string(i + 1);
         run.seed = seed;
-        run.id = folder + folder_safe(run.sequence_name) + "-seed" + std::to_string(seed);
+        run.id = folder + file_safe(run.sequence_name) + "-seed" + std::to_string(seed);
         for (const auto& [k, v] : spec.overrides) run.overrides.push_back(k + "=" + v);
         for (std::size_t a = 0; a < cell.size(); ++a)
           for (const auto& [k, v] : spec.axes[a].values[cell[a]].overrides) run.overrides.push_back(k + "=" + v);

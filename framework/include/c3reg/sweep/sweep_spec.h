@@ -85,6 +85,8 @@ synth::SynthSetSettings cell_synth_settings(const SweepSpec& spec, const std::ve
 std::vector<SweepRun> expand_sweep(const SweepSpec& spec,
                                    const std::function<std::vector<std::string>(const std::vector<std::size_t>&)>&
                                        sequence_configs);
+// A text fit for a file or folder name: letters, digits and . _ - stay, everything else becomes _.
+std::string file_safe(const std::string& text);
 // Label of a cell, as used in runs.csv, summary tables and reference cells.
 std::string cell_label(const SweepSpec& spec, const std::vector<std::size_t>& cell);
 // Every distinct cell, in grid order.
