@@ -31,8 +31,8 @@ std::string write_text(const std::string& text) {
 
 // One log line: time then the column-major entries of T.
 std::string line_of(double time_s, const Eigen::Isometry3d& T) {
-  std::string line = std::to_string(time_s);
-  for (double v : c3reg::matrix_column_major(T)) line += "," + std::to_string(v);
+  std::string line = c3reg::number_text(time_s, 17);
+  for (double v : c3reg::matrix_column_major(T)) line += "," + c3reg::number_text(v, 17);
   return line + "\n";
 }
 
@@ -76,7 +76,7 @@ TEST_CASE("pose log: each broken line is refused with its line number", "[pose_l
     const char* message;
   };
   const Case cases[] = {
-      {"1, 1,0,0,0, 0,1,0,0, 0,0,1", "expected 17 values (time + 16 matrix entries), found 12"},
+      {"1, 1,0,0,0, 0,1,0,0, 0,0,1", "expected 17 values (time + 16 matrix entries, or time,missing), found 12"},
       {"1, 1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1, 7", "found 18"},
       {"1, 1,0,0,0, 0,1,0,0, 0,0,1,0, 0,abc,0,1", "value 15 of 17 ('abc') is not a number"},
       {"1, 1,0,0,0, 0,1,0,0, 0,0,1,0, 0,,0,1", "value 15 of 17 ('') is not a number"},
@@ -143,4 +143,47 @@ TEST_CASE("pose log: write then read gives back the same samples", "[pose_log]")
   std::vector<double> backwards = times_s;
   std::swap(backwards[1], backwards[2]);
   REQUIRE_THROWS_WITH(c3reg::write_pose_log(path, backwards, poses), Contains(path) && Contains("do not increase"));
+}
+
+TEST_CASE("pose log: an EM tracker's 40 Hz log with gaps is interpolated across them", "[pose_log]") {
+  // Truth: rotation about z at 20 deg/s and translation at (4, -2, 1) mm/s, sampled at 40 Hz. Samples 10-17 are lost
+  // ("missing" or 16 nan, as trackers write), a gap of 0.225 s.
+  auto truth = [](double t) { return rz_deg(20 * t, Eigen::Vector3d(4, -2, 1) * t); };
+  std::string text = "# EM sensor, 40 Hz\n";
+  for (int i = 0; i <= 40; ++i) {
+    const double t = i / 40.0;
+    if (i >= 10 && i <= 13) text += std::to_string(t) + ",MISSING\n";
+    else if (i >= 14 && i <= 17) text += std::to_string(t) + ", nan,nan,nan,nan, nan,nan,nan,nan, nan,nan,nan,nan, NaN,NaN,NaN,NaN\n";
+    else text += line_of(t, truth(t));
+  }
+  const PoseLog log(write_text(text));
+  CHECK(log.missing_samples() == 8);
+  CHECK(log.times_s().size() == 33);
+  CHECK(log.longest_interval_s() == Approx(0.225));
+  // Inside the gap the pose is the slerp / linear blend of the samples at 0.225 s and 0.45 s; the truth's constant
+  // rates make that exact.
+  for (double t : {0.25, 0.3125, 0.4}) {
+    INFO(t);
+    CHECK(log.at(t).isApprox(truth(t), 1e-9));
+  }
+}
+
+TEST_CASE("pose log: a missing sample must still be in time order", "[pose_log]") {
+  const std::string path = write_text(line_of(1, rz_deg(0)) + "2,missing\n1.5,missing\n" + line_of(3, rz_deg(10)));
+  REQUIRE_THROWS_WITH(PoseLog(path), Contains(path + ":3: ") && Contains("not after the previous sample's 2 s"));
+  const std::string bad_time = write_text(line_of(1, rz_deg(0)) + "later,missing\n");
+  REQUIRE_THROWS_WITH(PoseLog(bad_time), Contains(bad_time + ":2: ") && Contains("('later') of a missing sample"));
+}
+
+TEST_CASE("pose log: between samples ours interpolates, where the authors' PoseLog returned the next sample", "[pose_log]") {
+  // Two samples 1/63 s apart (the robot's rate), 6 mm and 3 degrees apart. A frame at a third of the interval
+  // is 2 mm and 1 degree from the first sample; the next sample would put it 4 mm and 2 degrees off.
+  const Eigen::Isometry3d A0 = rz_deg(0), A1 = rz_deg(3, Eigen::Vector3d(6, 0, 0));
+  const double dt = 1.0 / 63;
+  const PoseLog log(write_text(line_of(10, A0) + line_of(10 + dt, A1)));
+  const Eigen::Isometry3d at = log.at(10 + dt / 3);
+  CHECK(at.translation().isApprox(Eigen::Vector3d(2, 0, 0), 1e-6));
+  CHECK(Eigen::AngleAxisd(at.linear()).angle() * 180 / kPi == Approx(1).margin(1e-6));
+  const Eigen::Isometry3d next_sample = A1;
+  CHECK((next_sample.translation() - at.translation()).norm() == Approx(4).margin(1e-6));
 }

@@ -2,6 +2,7 @@
 #include "c3reg/pose_log.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 
@@ -15,25 +16,58 @@ namespace {
 
 constexpr int kValuesPerLine = 17;  // time + 16 matrix entries
 
+std::string lower(std::string text) {
+  for (char& c : text) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return text;
+}
+
+// `time,missing` or `time` and 16 nan: the tracker had no pose at that time.
+bool is_missing_sample(const std::vector<std::string>& tokens) {
+  if (tokens.size() == 2) return lower(tokens[1]) == "missing";
+  if (static_cast<int>(tokens.size()) != kValuesPerLine) return false;
+  for (std::size_t k = 1; k < tokens.size(); ++k)
+    if (lower(tokens[k]) != "nan") return false;
+  return true;
+}
+
 }  // namespace
 
 PoseLog::PoseLog(const std::string& path) : path_(path) {
   int previous_line = 0;
-  read_number_lines(path, "pose log", kValuesPerLine, "time + 16 matrix entries",
-                    [&](int line_number, const std::vector<double>& values) {
-                      const double time_s = values[0];
-                      if (!times_s_.empty() && !(time_s > times_s_.back()))
-                        fail_at(path, line_number,
-                                "time " + number_text(time_s, 17) + " s is not after the previous sample's " +
-                                    number_text(times_s_.back(), 17) + " s (line " + std::to_string(previous_line) +
-                                    "); timestamps must increase");
-                      const std::vector<double> matrix(values.begin() + 1, values.end());
-                      poses_.push_back(isometry_from_column_major(
-                          matrix, located(path, line_number, "pose matrix (column-major)")));
-                      times_s_.push_back(time_s);
-                      previous_line = line_number;
-                    });
+  double previous_time_s = 0;  // of any sample, missing ones included: every timestamp must increase
+  auto check_time = [&](int line_number, double time_s) {
+    if (previous_line > 0 && !(time_s > previous_time_s))
+      fail_at(path, line_number,
+              "time " + number_text(time_s, 17) + " s is not after the previous sample's " +
+                  number_text(previous_time_s, 17) + " s (line " + std::to_string(previous_line) +
+                  "); timestamps must increase");
+    previous_line = line_number;
+    previous_time_s = time_s;
+  };
+  read_number_lines(
+      path, "pose log", kValuesPerLine, "time + 16 matrix entries, or time,missing",
+      [&](int line_number, const std::vector<double>& values) {
+        check_time(line_number, values[0]);
+        const std::vector<double> matrix(values.begin() + 1, values.end());
+        poses_.push_back(isometry_from_column_major(matrix, located(path, line_number, "pose matrix (column-major)")));
+        times_s_.push_back(values[0]);
+      },
+      [&](int line_number, const std::vector<std::string>& tokens) {
+        if (!is_missing_sample(tokens)) return false;
+        double time_s = 0;
+        if (!parse_double(tokens[0], &time_s))
+          fail_at(path, line_number, "the time ('" + tokens[0] + "') of a missing sample is not a number");
+        check_time(line_number, time_s);
+        ++missing_samples_;
+        return true;
+      });
   if (times_s_.empty()) fail_at(path, 0, "the pose log holds no sample (expected lines 'time,16 matrix values')");
+}
+
+double PoseLog::longest_interval_s() const {
+  double longest = 0;
+  for (std::size_t i = 1; i < times_s_.size(); ++i) longest = std::max(longest, times_s_[i] - times_s_[i - 1]);
+  return longest;
 }
 
 Eigen::Isometry3d PoseLog::at(double time_s) const {

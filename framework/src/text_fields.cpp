@@ -39,7 +39,8 @@ bool parse_double(const std::string& text, double* value) {
 }
 
 void read_number_lines(const std::string& path, const std::string& file_kind, int count, const std::string& what,
-                       const std::function<void(int, const std::vector<double>&)>& on_line) {
+                       const std::function<void(int, const std::vector<double>&)>& on_line,
+                       const std::function<bool(int, const std::vector<std::string>&)>& other_line) {
   std::ifstream in(path);
   if (!in) fail_at(path, 0, "cannot open the " + file_kind + " (missing or unreadable)");
   std::string line;
@@ -51,6 +52,7 @@ void read_number_lines(const std::string& path, const std::string& file_kind, in
     const auto first = line.find_first_not_of(" \t");
     if (first == std::string::npos || line[first] == '#') continue;
     const std::vector<std::string> tokens = split_values(line);
+    if (other_line && other_line(line_number, tokens)) continue;
     if (static_cast<int>(tokens.size()) != count)
       fail_at(path, line_number,
               "expected " + std::to_string(count) + " values (" + what + "), found " + std::to_string(tokens.size()));

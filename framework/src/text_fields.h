@@ -17,7 +17,10 @@ bool parse_double(const std::string& text, double* value);
 // trailing '\r' is dropped; every other line must hold exactly `count` numbers, else Error "FILE:LINE: expected
 // <count> values (<what>), found n" or "value k of <count> ('x') is not a number". on_line(line_number, values)
 // sees each record. `file_kind` names the file in "cannot open the <file_kind>".
+// `other_line(line_number, tokens)`, when given, sees each line first and returns true to take it (a record of
+// another shape, such as a tracker's "missing" sample); the checks above apply to the lines it declines.
 void read_number_lines(const std::string& path, const std::string& file_kind, int count, const std::string& what,
-                       const std::function<void(int, const std::vector<double>&)>& on_line);
+                       const std::function<void(int, const std::vector<double>&)>& on_line,
+                       const std::function<bool(int, const std::vector<std::string>&)>& other_line = {});
 
 }  // namespace c3reg

@@ -2,6 +2,10 @@
 // seconds, then the 16 entries of the end-effector pose A (homogeneous 4x4, mm) in COLUMN-major order, so values
 // 13-15 of the 16 are the translation. Commas or whitespace separate; blank lines and lines starting with '#'
 // are skipped. The log is sampled at keyframe times by interpolation.
+//
+// A tracker that lost the sensor (an EM tracker in the paper's screening videos) writes the sample's time with
+// `missing` (`time,missing`, any case) or 16 `nan`s instead of the matrix. Such a sample is a gap: the poses on
+// either side are interpolated across it, as the paper does, and the gaps are counted.
 #pragma once
 
 #include <Eigen/Geometry>
@@ -26,11 +30,15 @@ class PoseLog {
   const std::vector<double>& times_s() const { return times_s_; }
   const std::vector<Eigen::Isometry3d>& poses() const { return poses_; }
   const std::string& path() const { return path_; }
+  int missing_samples() const { return missing_samples_; }
+  // Longest time between two consecutive samples that have a pose (0 for a log of one sample).
+  double longest_interval_s() const;
 
  private:
   std::string path_;
   std::vector<double> times_s_;  // strictly increasing
   std::vector<Eigen::Isometry3d> poses_;
+  int missing_samples_ = 0;
 };
 
 // Writes the same format (%.17g, so a read gives back the same numbers) to a temporary file renamed into place.
