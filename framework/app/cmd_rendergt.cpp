@@ -1,7 +1,10 @@
 // `c3reg rendergt CONFIG.yaml [--transform FILE] [--out DIR]`: C3VD-format ground truth for every frame.
 #include <iostream>
 
+#include "c3reg/atomic_file.h"
 #include "c3reg/gt/rendergt.h"
+#include "c3reg/recording/c3vd_folder.h"
+#include "c3reg/recording/sequence_config.h"
 #include "c3reg/progress.h"
 #include "commands.h"
 
@@ -17,11 +20,11 @@ void add_rendergt_command(CLI::App& app, Action* action) {
     bool quiet = false;
   };
   auto args = std::make_shared<Args>();
-  cmd->add_option("config", args->config, "Sequence config (YAML)")->required();
+  cmd->add_option("config", args->config, "Sequence config (YAML), or a C3VD working folder (config.ini)")->required();
   cmd->add_option("--transform", args->options.transform_path,
                   "result.yaml of a registration, or gt.yaml of a synthetic sequence (default: the config's "
                   "sequence.initial_transform)");
-  cmd->add_option("--out", args->options.out_dir, "Output folder (default: <config folder>/rendergt)");
+  cmd->add_option("--out", args->options.out_dir, "Output folder (default: <config folder>/rendergt; FOLDER/render for a C3VD folder)");
   cmd->add_option("--set", args->sets, "Override a config value, e.g. --set threads=2 (repeatable)");
   cmd->add_flag("--exr", args->options.exr, "Also write depth (mm), normals and flow (px) as lossless OpenEXR");
   cmd->add_flag("--overwrite", args->options.overwrite,
@@ -29,7 +32,9 @@ void add_rendergt_command(CLI::App& app, Action* action) {
   cmd->add_flag("--quiet", args->quiet, "No progress bar");
   cmd->callback([action, args]() {
     *action = [args]() {
-      c3reg::Config config = c3reg::Config::load(args->config, args->sets);
+      c3reg::Config config = c3reg::load_sequence_config(args->config, args->sets);
+      if (args->options.out_dir.empty() && c3reg::is_c3vd_folder(args->config))
+        args->options.out_dir = c3reg::join_path(c3reg::c3vd_folder_of(args->config), "render");
       c3reg::Registry& registry = loaded_registry(c3reg::config_plugin_paths(config));
       c3reg::RunConfig run = c3reg::resolve_run_config(std::move(config), registry);
       args->options.progress = !args->quiet;

@@ -41,10 +41,10 @@ Config Config::load(const std::string& path, const std::vector<std::string>& ove
   return config;
 }
 
-Config Config::from_string(const std::string& yaml, const std::string& name) {
+Config Config::from_string(const std::string& yaml, const std::string& name, const std::string& dir) {
   Config config;
   config.path_ = name;
-  config.dir_ = ".";
+  config.dir_ = dir;
   try {
     config.root_ = YAML::Load(yaml);
   } catch (const YAML::ParserException& e) {

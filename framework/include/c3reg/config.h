@@ -20,7 +20,8 @@ class Config {
   // Reads PATH (Error naming the file, and the line of a YAML syntax error) and applies each "a.b.c=value"
   // override. An override that does not have the form key=value is an Error naming it.
   static Config load(const std::string& path, const std::vector<std::string>& overrides);
-  static Config from_string(const std::string& yaml, const std::string& name);
+  // `name` is the file named in messages; relative paths in the config are resolved against `dir`.
+  static Config from_string(const std::string& yaml, const std::string& name, const std::string& dir = ".");
 
   const std::string& path() const { return path_; }
   const std::string& dir() const { return dir_; }  // relative paths in the config are relative to this folder
@@ -30,6 +31,9 @@ class Config {
   // "FILE:LINE" of the node at dotted `key_path` (or "--set key=value" if an override set it).
   std::string where(const std::string& key_path, const YAML::Node& node) const;
   void apply_override(const std::string& assignment);
+  // Makes where() answer `origin` for key_path and everything under it: for a config made from another file (a
+  // C3VD config.ini), so messages name that file's line rather than the YAML made from it.
+  void set_origin(const std::string& key_path, const std::string& origin) { override_origin_[key_path] = origin; }
 
  private:
   std::string path_, dir_;

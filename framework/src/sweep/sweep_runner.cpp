@@ -21,6 +21,7 @@
 #include "c3reg/config.h"
 #include "c3reg/error.h"
 #include "c3reg/machine.h"
+#include "c3reg/recording/sequence_config.h"
 #include "c3reg/run_config.h"
 #include "c3reg/sweep/sweep_report.h"
 #include "c3reg/version.h"
@@ -189,7 +190,7 @@ SweepOutcome run_sweep(const SweepSpec& spec, const Registry& registry, const Sw
     if (!options.dry_run) {
       if (!path_exists(run.sequence_config)) fail("sweep: run " + run.id + ": no sequence config " + run.sequence_config);
       try {
-        resolve_run_config(Config::load(run.sequence_config, run.overrides), registry);
+        resolve_run_config(load_sequence_config(run.sequence_config, run.overrides), registry);
       } catch (const Error& e) {
         fail("sweep: run " + run.id + " (" + run.sequence_config + "): " + e.what());
       }
