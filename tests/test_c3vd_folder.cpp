@@ -172,6 +172,19 @@ TEST_CASE("c3vd folder: a value out of range names config.ini's line, not the YA
   c3reg_test::TempDir tmp("c3vd_range");
   const std::string dir = c3vd_folder_of_fixture(tmp.path(), "a0", "a0 = -5\n");
   CHECK_THAT(load_error(dir), Contains(dir + "/config.ini:18") && Contains("camera.a0"));
+  // Frames of another size than config.ini's: the mask, then (without one) the frame, each naming the width's line.
+  c3reg_test::TempDir tmp3("c3vd_size");
+  const std::string dir3 = c3vd_folder_of_fixture(tmp3.path(), "width", "width = 300\n");
+  const auto reg = c3reg_test::run_c3reg("register " + dir3 + " --quiet");
+  CHECK(reg.exit_code == 1);
+  CHECK_THAT(reg.output, Contains(dir3 + "/mask.png: mask is 338x270, expected 300x270 (the camera's width_px x "
+                                         "height_px, " + dir3 + "/config.ini:18 (width))"));
+  CHECK_FALSE(fs::exists(dir3 + "/results"));
+  fs::remove(dir3 + "/mask.png");
+  const auto reg2 = c3reg_test::run_c3reg("register " + dir3 + " --quiet");
+  CHECK(reg2.exit_code == 1);
+  CHECK_THAT(reg2.output, Contains("/rgb/00") && Contains(".png: frame is 338x270, expected 300x270") &&
+                              Contains(dir3 + "/config.ini:18 (width)"));
   // A missing model.obj is named.
   c3reg_test::TempDir tmp2("c3vd_nomesh");
   const std::string dir2 = c3vd_folder_of_fixture(tmp2.path());

@@ -16,11 +16,11 @@ cv::Mat read_image(const std::string& path) {
   return image;
 }
 
-cv::Mat read_rgb_frame(const std::string& path, int expected_width, int expected_height) {
+cv::Mat read_rgb_frame(const std::string& path, int expected_width, int expected_height, const std::string& size_origin) {
   cv::Mat image = read_image(path);
   if (image.cols != expected_width || image.rows != expected_height)
     fail(path + ": frame is " + std::to_string(image.cols) + "x" + std::to_string(image.rows) + ", expected " +
-         std::to_string(expected_width) + "x" + std::to_string(expected_height) + " (the camera's size)");
+         std::to_string(expected_width) + "x" + std::to_string(expected_height) + " (" + size_origin + ")");
   if (image.depth() == CV_16U) image.convertTo(image, CV_8U, 1.0 / 257.0);
   if (image.depth() != CV_8U) fail(path + ": expected an 8- or 16-bit image");
   if (image.channels() == 1) cv::cvtColor(image, image, cv::COLOR_GRAY2BGR);

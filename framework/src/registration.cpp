@@ -111,7 +111,7 @@ Eigen::Isometry3d run_registration(const RunConfig& run, const Registry& registr
     KeyframeInput in;
     in.frame_index = keyframes[k];
     in.rgb_path = seq.rgb_path(keyframes[k]);
-    in.rgb = rgb[k] = read_rgb_frame(in.rgb_path, W, H);
+    in.rgb = rgb[k] = read_rgb_frame(in.rgb_path, W, H, seq.camera_size_origin);
     in.sequence_dir = seq.dir;
     in.width_px = W;
     in.height_px = H;

@@ -191,6 +191,12 @@ RunConfig resolve_run_config(Config config, const Registry& registry) {
     if (choice->params.has("seed") && !own_seed) choice->params.set("seed", std::to_string(run.seed));
   };
   component(ComponentKind::Camera, "camera", config.root()["camera"], "omni", &run.camera);
+  {
+    // Frames and masks of the wrong size say where the size they were held to was set.
+    const YAML::Node camera = config.root()["camera"];
+    const YAML::Node width = camera.IsMap() ? camera["width_px"] : YAML::Node();
+    run.sequence.camera_size_origin = "the camera's width_px x height_px, " + config.where("camera.width_px", width);
+  }
   component(ComponentKind::Renderer, "renderer", config.root()["renderer"], "embree", &run.renderer);
   component(ComponentKind::DepthEstimator, "depth_estimator", config.root()["depth_estimator"], "files",
             &run.depth_estimator);

@@ -14,7 +14,7 @@ cv::Mat load_sequence_mask(const SequenceSettings& s, int width, int height) {
   cv::Mat mask = read_image(s.mask_path);
   if (mask.cols != width || mask.rows != height)
     fail(s.mask_path + ": mask is " + std::to_string(mask.cols) + "x" + std::to_string(mask.rows) + ", expected " +
-         std::to_string(width) + "x" + std::to_string(height) + " (the camera's size)");
+         std::to_string(width) + "x" + std::to_string(height) + " (" + s.camera_size_origin + ")");
   if (mask.channels() == 3) cv::cvtColor(mask, mask, cv::COLOR_BGR2GRAY);
   if (mask.channels() == 4) cv::cvtColor(mask, mask, cv::COLOR_BGRA2GRAY);
   if (mask.depth() != CV_8U) mask.convertTo(mask, CV_8U, 1.0 / 257.0);

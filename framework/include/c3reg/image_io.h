@@ -9,7 +9,8 @@ namespace c3reg {
 // cv::imread with IMREAD_UNCHANGED; Error naming the file when it is missing or not an image.
 cv::Mat read_image(const std::string& path);
 // Reads an 8-bit colour frame (grey is expanded) and checks its size against the camera's.
-cv::Mat read_rgb_frame(const std::string& path, int expected_width, int expected_height);
+cv::Mat read_rgb_frame(const std::string& path, int expected_width, int expected_height,
+                       const std::string& size_origin = "the camera's size");
 // Writes through a temporary file renamed into place; Error naming the file on failure.
 void write_image(const std::string& path, const cv::Mat& image);
 

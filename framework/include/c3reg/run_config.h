@@ -22,6 +22,7 @@ struct SequenceSettings {
   int num_frames = 0;
   HandEye hand_eye;
   TransformParams initial_transform = TransformParams::Zero();  // T_initial (world <- model), C3VD convention
+  std::string camera_size_origin = "the camera's size";  // for errors: where the frames' expected size was set
 
   std::string rgb_path(int frame) const;
   double frame_time_s(int frame) const { return pose_start_time_s + frame / frame_rate_hz; }

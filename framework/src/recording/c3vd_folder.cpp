@@ -53,7 +53,10 @@ class IniReader {
 
   bool has(const IniKey& key) const { return find(key) != nullptr; }
   int line(const IniKey& key) const { return find(key)->line; }
-  std::string where(const IniKey& key) const { return located(path_, line(key), key.names[0]); }
+  // "FILE:LINE (key)", what Config::where answers for the config keys made from it.
+  std::string where(const IniKey& key) const {
+    return path_ + ":" + std::to_string(line(key)) + " (" + spelled(key) + ")";
+  }
 
   std::vector<double> numbers(const IniKey& key) const {
     const C3vdIniEntry& e = *find(key);
