@@ -187,3 +187,18 @@ TEST_CASE("pose log: between samples ours interpolates, where the authors' PoseL
   const Eigen::Isometry3d next_sample = A1;
   CHECK((next_sample.translation() - at.translation()).norm() == Approx(4).margin(1e-6));
 }
+
+TEST_CASE("pose log: a row-major log is read with pose_log_order row_major, and read column-major says so", "[pose_log]") {
+  const Eigen::Isometry3d A = rz_deg(30, Eigen::Vector3d(5, 6, 7));
+  std::string row_line = "0.5";
+  for (double v : c3reg::matrix_row_major(A)) row_line += " " + c3reg::number_text(v, 17);
+  const std::string path = write_text("# written for the authors' PoseLog.cpp\n" + row_line + "\n");
+  const PoseLog log(path, c3reg::PoseMatrixOrder::RowMajor);
+  CHECK(log.at(0.5).isApprox(A, 1e-14));
+  REQUIRE_THROWS_WITH(PoseLog(path), Contains(path + ":2: ") && Contains("bottom row is 5 6 7 1") &&
+                                         Contains("set sequence.pose_log_order: row_major"));
+  // A matrix rigid in neither order gets no such hint.
+  const std::string broken = write_text(with_bad_line_3("1, 1.1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1"));
+  REQUIRE_THROWS_WITH(PoseLog(broken, c3reg::PoseMatrixOrder::RowMajor),
+                      Contains("not orthonormal") && !Contains("pose_log_order"));
+}

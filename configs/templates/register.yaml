@@ -6,6 +6,7 @@ sequence:
   rgb_pattern: "%04d.png"
   mask: mask.png               # scope mask, non-zero = image ("" = every pixel)
   pose_log: pose.txt           # robot log: time,16 values column-major (s, mm)
+  pose_log_order: column_major # or row_major, the order the authors' PoseLog.cpp reads
   frame_rate_hz: 30
   pose_start_time_s: 0         # pose-log time of frame 0 (the video/log synchronization offset)
   num_frames: 0                # 0 = count the files in rgb_folder

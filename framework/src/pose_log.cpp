@@ -32,7 +32,25 @@ bool is_missing_sample(const std::vector<std::string>& tokens) {
 
 }  // namespace
 
-PoseLog::PoseLog(const std::string& path) : path_(path) {
+PoseLog::PoseLog(const std::string& path, PoseMatrixOrder order) : path_(path) {
+  const bool column_major = order == PoseMatrixOrder::ColumnMajor;
+  // A log in the other order fails the rigidity check (its translation lands in the bottom row); say so.
+  auto read_matrix = [&](int line_number, const std::vector<double>& m) {
+    const std::string where = located(path, line_number, std::string("pose matrix (") +
+                                                             (column_major ? "column" : "row") + "-major)");
+    try {
+      return column_major ? isometry_from_column_major(m, where) : isometry_from_row_major(m, where);
+    } catch (const Error& e) {
+      try {
+        column_major ? isometry_from_row_major(m, where) : isometry_from_column_major(m, where);
+      } catch (const Error&) {
+        throw e;
+      }
+      fail(std::string(e.what()) + "; the values are a rigid matrix read " + (column_major ? "row" : "column") +
+           " by " + (column_major ? "row" : "column") + ": if the log is " + (column_major ? "row" : "column") +
+           "-major, set sequence.pose_log_order: " + (column_major ? "row_major" : "column_major"));
+    }
+  };
   int previous_line = 0;
   double previous_time_s = 0;  // of any sample, missing ones included: every timestamp must increase
   auto check_time = [&](int line_number, double time_s) {
@@ -49,7 +67,7 @@ PoseLog::PoseLog(const std::string& path) : path_(path) {
       [&](int line_number, const std::vector<double>& values) {
         check_time(line_number, values[0]);
         const std::vector<double> matrix(values.begin() + 1, values.end());
-        poses_.push_back(isometry_from_column_major(matrix, located(path, line_number, "pose matrix (column-major)")));
+        poses_.push_back(read_matrix(line_number, matrix));
         times_s_.push_back(values[0]);
       },
       [&](int line_number, const std::vector<std::string>& tokens) {

@@ -100,7 +100,7 @@ Eigen::Isometry3d run_registration(const RunConfig& run, const Registry& registr
   // Every input is read and checked before the first render.
   const int num_frames = sequence_frame_count(seq);
   const std::vector<int> keyframes = run.keyframes.indices(num_frames);
-  PoseLog pose_log(seq.pose_log_path);
+  PoseLog pose_log(seq.pose_log_path, seq.pose_log_order);
   std::vector<Eigen::Isometry3d> T_world_camera;
   for (int f : keyframes) T_world_camera.push_back(camera_pose_from_robot(seq.hand_eye, pose_log.at(seq.frame_time_s(f))));
   cv::Mat mask = load_sequence_mask(seq, W, H);

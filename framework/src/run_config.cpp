@@ -26,6 +26,9 @@ const std::vector<SectionSpec>& framework_sections() {
         ParamSpec::String("rgb_pattern", "%04d.png", "printf pattern of a frame's file name from its index"),
         ParamSpec::String("mask", "mask.png", "scope mask (non-zero = image); empty = every pixel"),
         ParamSpec::String("pose_log", "pose.txt", "robot pose log: time,16 values column-major per line (s, mm)"),
+        ParamSpec::Choice("pose_log_order", "column_major", {"column_major", "row_major"},
+                          "order of the pose log's 16 values: column_major (the authors' README) or row_major (what "
+                          "the authors' PoseLog.cpp reads)"),
         ParamSpec::Double("frame_rate_hz", 30, 1e-3, 1e4, "Hz", "video frame rate"),
         ParamSpec::Double("pose_start_time_s", 0, -1e9, 1e9, "s", "pose-log time of frame 0 (synchronization)"),
         ParamSpec::Int("num_frames", 0, 0, 100000000, "frames in the video; 0 = count the files in rgb_folder"),
@@ -132,6 +135,7 @@ RunConfig resolve_run_config(Config config, const Registry& registry) {
   s.rgb_pattern = seq.get_string("rgb_pattern");
   s.mask_path = seq.get_string("mask").empty() ? "" : join_path(s.dir, seq.get_string("mask"));
   s.pose_log_path = join_path(s.dir, seq.get_string("pose_log"));
+  s.pose_log_order = seq.get_string("pose_log_order") == "row_major" ? PoseMatrixOrder::RowMajor : PoseMatrixOrder::ColumnMajor;
   s.frame_rate_hz = seq.get_double("frame_rate_hz");
   s.pose_start_time_s = seq.get_double("pose_start_time_s");
   s.num_frames = static_cast<int>(seq.get_int("num_frames"));

@@ -14,12 +14,16 @@
 
 namespace c3reg {
 
+// The order of a line's 16 matrix values. Column-major is the format above (the authors' README); the authors'
+// PoseLog.cpp reads the values row by row, so a log written for their code may be row-major.
+enum class PoseMatrixOrder { ColumnMajor, RowMajor };
+
 class PoseLog {
  public:
   // Reads and checks the whole file. Throws Error "FILE:LINE: ..." on a line with the wrong number of values, a
   // non-number, a timestamp not after the previous one or a non-rigid matrix; "FILE: ..." when the file is
-  // missing, unreadable or holds no sample.
-  explicit PoseLog(const std::string& path);
+  // missing, unreadable or holds no sample. A matrix that is not rigid in `order` but is in the other order says so.
+  explicit PoseLog(const std::string& path, PoseMatrixOrder order = PoseMatrixOrder::ColumnMajor);
 
   // Pose at time_s: translation linear and rotation slerped between the neighbouring samples. A time outside
   // [first_time_s(), last_time_s()] throws Error naming the file, the time and the covered range.

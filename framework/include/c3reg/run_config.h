@@ -10,6 +10,7 @@
 #include "c3reg/hand_eye.h"
 #include "c3reg/params.h"
 #include "c3reg/plugin.h"
+#include "c3reg/pose_log.h"
 #include "c3reg/transform.h"
 
 namespace c3reg {
@@ -17,6 +18,7 @@ namespace c3reg {
 struct SequenceSettings {
   std::string dir;  // folder of the config file; relative paths below are resolved against it
   std::string mesh_path, rgb_folder, rgb_pattern, mask_path, pose_log_path;
+  PoseMatrixOrder pose_log_order = PoseMatrixOrder::ColumnMajor;
   double frame_rate_hz = 30;
   double pose_start_time_s = 0;  // pose-log time of frame 0 (the video/pose-log synchronization offset)
   int num_frames = 0;
