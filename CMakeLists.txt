@@ -19,7 +19,9 @@ if(C3REG_SANITIZE)
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+# video: dense optical flow (c3reg sync); calib3d: hand-eye and checkerboards; highgui: c3reg align's window.
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs video calib3d highgui)
+find_package(Ceres REQUIRED)
 find_package(embree 3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(tinyobjloader REQUIRED)

@@ -21,7 +21,9 @@ void add_bench_commands(CLI::App& app, Action* action);
 void add_rendergt_command(CLI::App& app, Action* action);
 void add_sweep_command(CLI::App& app, Action* action);
 void add_bench_compare_command(CLI::App& bench, Action* action);  // `c3reg bench compare`
-void add_import_command(CLI::App& app, Action* action);  // `c3reg import c3vd`: config.ini -> YAML
+// Real recordings: from raw files to a registered sequence.
+void add_calibrate_commands(CLI::App& app, Action* action);  // `c3reg calibrate handeye`
+void add_import_command(CLI::App& app, Action* action);      // `c3reg import c3vd`: config.ini -> YAML
 
 // Loads the plugins of the default folders, `extra` and $C3REG_PLUGIN_PATH into a process-wide registry.
 c3reg::Registry& loaded_registry(const std::vector<std::string>& extra);
