@@ -10,18 +10,23 @@
 
 namespace c3reg_test {
 
-inline std::string small_sequence_dir() {
+// The 130 mm phantom the fixture sequences are made in (test_data/phantom.obj).
+inline std::string fixture_phantom_path() {
   const std::string root = std::string(C3REG_BINARY_DIR) + "/test_data";
-  const std::string seq = root + "/small_sequence";
-  if (std::filesystem::exists(seq + "/gt.yaml")) return seq;
-  std::filesystem::create_directories(root);
   if (!std::filesystem::exists(root + "/phantom.obj")) {
+    std::filesystem::create_directories(root);
     const std::string tmp = root + "/phantom." + std::to_string(getpid()) + ".obj";
     run_c3reg("synth phantom --out " + tmp + " --seed 7 --length 130");
     std::filesystem::rename(tmp, root + "/phantom.obj");
   }
-  run_c3reg("synth sequence --mesh " + root + "/phantom.obj --trajectory moderate --frames 30 --scale 0.25 --seed 7 --out " +
-            seq);
+  return root + "/phantom.obj";
+}
+
+inline std::string small_sequence_dir() {
+  const std::string seq = std::string(C3REG_BINARY_DIR) + "/test_data/small_sequence";
+  if (std::filesystem::exists(seq + "/gt.yaml")) return seq;
+  run_c3reg("synth sequence --mesh " + fixture_phantom_path() +
+            " --trajectory moderate --frames 30 --scale 0.25 --seed 7 --out " + seq);
   return seq;
 }
 

@@ -57,6 +57,9 @@ void add_synth_commands(CLI::App& app, Action* action) {
   sequence->add_option("--time-offset", sa->time_offset_s, "Shift of the pose log against the video (s)")->capture_default_str();
   sequence->add_option("--scale", sa->image_scale, "Image scale (1 = 1350x1080)")->capture_default_str()->check(CLI::Range(0.05, 1.0));
   sequence->add_option("--speed", sa->speed_mm_s, "Camera speed along the lumen (mm/s)")->capture_default_str()->check(CLI::Range(0.1, 100.0));
+  sequence->add_option("--stop-go", sa->stop_go_period_s,
+                       "Speed varying from 0 to twice --speed, like a robot between poses: its period (s; 0 = constant)")
+      ->capture_default_str()->check(CLI::Range(0.0, 1000.0));
   sequence->add_option("--start", sa->start_mm, "Arc length where the camera starts (mm; default from the seed)");
   sequence->add_flag("--overwrite", sa->overwrite, "Replace an existing output folder");
   sequence->add_option("--plugin-path", *plugin_paths, "Extra plugin folder (repeatable)");

@@ -22,6 +22,7 @@ void add_rendergt_command(CLI::App& app, Action* action);
 void add_sweep_command(CLI::App& app, Action* action);
 void add_bench_compare_command(CLI::App& bench, Action* action);  // `c3reg bench compare`
 // Real recordings: from raw files to a registered sequence.
+void add_sync_command(CLI::App& app, Action* action);        // `c3reg sync`: video / pose-log time offset
 void add_calibrate_commands(CLI::App& app, Action* action);  // `c3reg calibrate handeye`
 void add_import_command(CLI::App& app, Action* action);      // `c3reg import c3vd`: config.ini -> YAML
 

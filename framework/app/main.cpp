@@ -48,6 +48,7 @@ int main(int argc, char** argv) {
   c3reg_app::add_synth_commands(app, &action);
   c3reg_app::add_bench_commands(app, &action);
   c3reg_app::add_import_command(app, &action);
+  c3reg_app::add_sync_command(app, &action);
   c3reg_app::add_calibrate_commands(app, &action);
   c3reg_app::add_plugins_command(app, &action);
   try {

@@ -173,6 +173,7 @@ void synthesize_sequence(const SequenceSynthSettings& s, const Registry& registr
   TrajectorySettings ts;
   ts.seed = s.seed;
   ts.speed_mm_s = s.speed_mm_s;
+  ts.stop_go_period_s = s.stop_go_period_s;
   ts.start_offset_mm = s.start_mm >= 0 ? s.start_mm : draw.uniform(margin, length - travel - view_ahead);
 
   // Clocks: the video's frame f is at pose-log time pose_start + f / fps. A real log starts before the video.
@@ -310,6 +311,7 @@ void synthesize_sequence(const SequenceSynthSettings& s, const Registry& registr
   std::ostringstream header;
   header << "# Synthetic sequence made by c3reg " << C3REG_VERSION << " (" << C3REG_GIT_COMMIT << "): seed " << s.seed
          << ", trajectory " << (s.trajectory == TrajectoryType::Simple ? "simple" : s.trajectory == TrajectoryType::Moderate ? "moderate" : "complex")
+         << (s.stop_go_period_s > 0 ? " (stop-and-go, period " + number_text(s.stop_go_period_s) + " s)" : "")
          << ", texture " << s.texture << ".\n# The ground truth is in gt.yaml, which registration never reads.\n";
   AtomicFile config_file(join_path(dir, "config.yaml"));
   config_file.write(header.str() + yaml_text(config));

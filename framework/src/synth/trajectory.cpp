@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <utility>
 
 #include "c3reg/error.h"
 #include "c3reg/synth/centerline.h"
@@ -91,6 +92,7 @@ std::vector<Eigen::Isometry3d> make_trajectory(const std::vector<Vec3>& centerli
   if (!(s.helix_period_s > 0 && s.pitch_period_s > 0 && s.yaw_period_s > 0))
     fail("make_trajectory: helix_period_s, pitch_period_s and yaw_period_s must be > 0");
   if (!(s.fold_reach >= 0 && s.fold_reach < 1)) fail("make_trajectory: fold_reach must be in [0, 1)");
+  if (!(s.stop_go_period_s >= 0)) fail("make_trajectory: stop_go_period_s must be >= 0");
 
   const LumenPath path(centerline, lumen_radius_mm);
   Rng rng(s.seed);
@@ -99,13 +101,26 @@ std::vector<Eigen::Isometry3d> make_trajectory(const std::vector<Vec3>& centerli
   const double yaw_phase = rng.uniform(0.0, 2 * M_PI);
   const double amplitude_rad = s.pitch_yaw_amplitude_deg * M_PI / 180.0;
   const Eigen::Matrix3d R_start = path.at(s.start_offset_mm).R_model_frame;
+  // Drawn after the other phases, so that constant-speed paths stay exactly what they were.
+  const double stop_go_phase1 = s.stop_go_period_s > 0 ? rng.uniform(0.0, 2 * M_PI) : 0;
+  const double stop_go_phase2 = s.stop_go_period_s > 0 ? rng.uniform(0.0, 2 * M_PI) : 0;
+  // The warped clock: the integral from 0 to t of the rate in the header.
+  const auto motion_time = [&](double t) {
+    if (s.stop_go_period_s <= 0) return t;
+    double u = t;
+    for (const auto& [period, phase] : {std::pair{s.stop_go_period_s, stop_go_phase1},
+                                        std::pair{s.stop_go_period_s * (1 + std::sqrt(5.0)) / 2, stop_go_phase2}})
+      u -= period / (4 * M_PI) * (std::sin(2 * M_PI * t / period + phase) - std::sin(phase));
+    return u;
+  };
 
   std::vector<Eigen::Isometry3d> poses;
   poses.reserve(times_s.size());
-  for (double t : times_s) {
+  for (double clock_t : times_s) {
+    const double t = motion_time(clock_t);
     const double arc = s.start_offset_mm + s.speed_mm_s * t;
     if (!(arc >= 0 && arc <= path.length()))
-      fail("make_trajectory: at t = " + std::to_string(t) + " s the camera would be " + std::to_string(arc) +
+      fail("make_trajectory: at t = " + std::to_string(clock_t) + " s the camera would be " + std::to_string(arc) +
            " mm along a centreline of " + std::to_string(path.length()) + " mm (start_offset_mm + speed_mm_s * t)");
     const LumenPath::Sample here = path.at(arc);
     const double safe_offset = (1.0 - s.fold_reach) * here.radius_mm - s.min_wall_clearance_mm;

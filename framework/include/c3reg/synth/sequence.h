@@ -27,7 +27,8 @@ struct SequenceSynthSettings {
   double time_offset_s = 0;    // shift of the pose log against the video (what `c3reg sync` must find)
   double image_scale = 1;      // 1 = the Olympus CF-HQ190L's 1350x1080
   double start_mm = -1;        // arc length where the camera starts; -1 = chosen from the seed
-  double speed_mm_s = 6;       // along the lumen
+  double speed_mm_s = 6;       // along the lumen (the mean, with a stop-and-go profile)
+  double stop_go_period_s = 0; // 0 = constant speed; else TrajectorySettings::stop_go_period_s
   // Perturbation of T_initial from T_gt, per Euler angle and per axis (uniform in ±[min, max], random sign).
   double perturb_rotation_min_deg = 2, perturb_rotation_max_deg = 4;
   double perturb_translation_min_mm = 2, perturb_translation_max_mm = 4;

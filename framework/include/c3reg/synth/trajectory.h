@@ -29,6 +29,12 @@ struct TrajectorySettings {
   // median and haustral folds reach further in; a lumen narrower than that is refused.
   double min_wall_clearance_mm = 4;
   double fold_reach = 0.3;
+  // 0 = constant speed. Otherwise the whole motion (advance, orbit, oscillations) runs on a warped clock whose
+  // rate is 1 - cos(2πt/P + a)/2 - cos(2πt/(gP) + b)/2 (P this period, g the golden ratio, phases a and b from
+  // the seed): the speed swings between (nearly) 0 and twice its mean, like a robot accelerating between
+  // programmed poses, and since the two periods are incommensurate no stretch of it repeats (so a time shift is
+  // recognisable).
+  double stop_go_period_s = 0;
 };
 
 // Camera pose at each time (seconds; any order, need not start at 0). The pose depends only on the time and the
