@@ -50,6 +50,8 @@ int main(int argc, char** argv) {
   c3reg_app::add_import_command(app, &action);
   c3reg_app::add_sync_command(app, &action);
   c3reg_app::add_calibrate_commands(app, &action);
+  c3reg_app::add_mask_command(app, &action);
+  c3reg_app::add_undistort_command(app, &action);
   c3reg_app::add_plugins_command(app, &action);
   try {
     app.parse(argc, argv);

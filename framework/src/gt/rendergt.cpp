@@ -21,6 +21,7 @@
 #include "c3reg/image_io.h"
 #include "c3reg/machine.h"
 #include "c3reg/mesh.h"
+#include "c3reg/parallel_for.h"
 #include "c3reg/pose_log.h"
 #include "c3reg/progress.h"
 #include "c3reg/ray_table.h"
@@ -140,23 +141,6 @@ void write_frame(const std::string& dir, int frame, const RenderResult& render, 
       write_exr(path("flow.exr"), {{"R", f[0]}, {"G", f[1]}});
     }
   }
-}
-
-// Runs body(j) for j in [0, n) on `threads` threads; the first Error (or other exception) is rethrown afterwards.
-template <class Body>
-void parallel_for(int n, int threads, Body body) {
-  std::exception_ptr first;
-  std::mutex mutex;
-#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
-  for (int j = 0; j < n; ++j) {
-    try {
-      body(j);
-    } catch (...) {
-      std::lock_guard<std::mutex> lock(mutex);
-      if (!first) first = std::current_exception();
-    }
-  }
-  if (first) std::rethrow_exception(first);
 }
 
 }  // namespace
