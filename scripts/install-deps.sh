@@ -12,6 +12,7 @@ packages=(
   libnlopt-dev         # the nlopt optimizer plugin (BOBYQA, Nelder-Mead, CRS, ...)
   libceres-dev         # the ceres optimizer plugin (L-BFGS/BFGS line search, the polish after CMA-ES)
   libcli11-dev         # command-line parsing
+  xvfb xauth           # a virtual X server, so the test suite can open c3reg align's window
   catch2               # the test suite
 )
 missing=()

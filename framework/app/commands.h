@@ -26,6 +26,7 @@ void add_sync_command(CLI::App& app, Action* action);        // `c3reg sync`: vi
 void add_calibrate_commands(CLI::App& app, Action* action);  // `c3reg calibrate handeye`
 void add_mask_command(CLI::App& app, Action* action);        // `c3reg mask`: the scope's corner mask
 void add_undistort_command(CLI::App& app, Action* action);   // `c3reg undistort`: omni -> pinhole
+void add_align_command(CLI::App& app, Action* action);       // `c3reg align`: manual initial transform
 void add_import_command(CLI::App& app, Action* action);      // `c3reg import c3vd`: config.ini -> YAML
 
 // Loads the plugins of the default folders, `extra` and $C3REG_PLUGIN_PATH into a process-wide registry.
