@@ -15,6 +15,7 @@
 #include "c3reg/recording/sequence_config.h"
 #include "c3reg/run_config.h"
 #include "c3reg/transform.h"
+#include "c3vd_fixture.h"
 #include "test_fixture_sequence.h"
 #include "test_helpers.h"
 
@@ -30,52 +31,10 @@ std::string read_text(const std::string& path) {
   return ss.str();
 }
 
-std::string csv(const std::vector<double>& values) {
-  std::string out;
-  for (std::size_t i = 0; i < values.size(); ++i) out += (i ? ", " : "") + c3reg::number_text(values[i], 17);
-  return out;
-}
+using c3reg_test::doubles;
 
-std::vector<double> doubles(const YAML::Node& n) {
-  std::vector<double> out;
-  for (const auto& v : n) out.push_back(v.as<double>());
-  return out;
-}
-
-// A C3VD working folder made of the small synthetic sequence: its files linked, its config written as the
-// authors' config.ini (matrices column-major). `drop` leaves a key out; `extra` adds lines.
 std::string c3vd_folder_of_fixture(const std::string& root, const std::string& drop = "", const std::string& extra = "") {
-  const std::string seq = c3reg_test::small_sequence_dir();
-  const YAML::Node cfg = YAML::LoadFile(seq + "/config.yaml");
-  const std::string dir = root + "/SAMPLE_DIR";
-  fs::create_directories(dir);
-  fs::create_symlink(cfg["sequence"]["mesh"].as<std::string>(), dir + "/model.obj");
-  for (const char* f : {"pose.txt", "mask.png"}) fs::copy_file(seq + "/" + f, dir + "/" + f);
-  fs::create_directory_symlink(seq + "/rgb", dir + "/rgb");
-  fs::create_directory_symlink(seq + "/depth", dir + "/depth");
-  const YAML::Node cam = cfg["camera"];
-  auto col = [&](const char* key) {
-    return csv(c3reg::matrix_column_major(
-        c3reg::isometry_from_row_major(doubles(cfg["sequence"][key]), key)));
-  };
-  std::ostringstream ini;
-  ini << "; C3VD working folder made from c3reg's small synthetic sequence\n";
-  auto put = [&](const std::string& key, const std::string& value) {
-    if (key != drop) ini << key << " = " << value << "\n";
-  };
-  put("width", cam["width_px"].Scalar());
-  put("height", cam["height_px"].Scalar());
-  for (const char* k : {"cx", "cy", "a0"}) put(k, cam[k].Scalar());
-  put("a1", "0");
-  for (const char* k : {"a2", "a3", "a4", "c", "d", "e"}) put(k, cam[k].Scalar());
-  put("A_cal", col("A_cal"));
-  put("B_cal", col("B_cal"));
-  put("X", col("X"));
-  put("modelTransform", csv(doubles(cfg["sequence"]["initial_transform"])));
-  put("poseStartTime", cfg["sequence"]["pose_start_time_s"].Scalar());
-  ini << extra;
-  c3reg_test::write_file(dir + "/config.ini", ini.str());
-  return dir;
+  return c3reg_test::write_c3vd_folder(c3reg_test::small_sequence_dir(), root + "/SAMPLE_DIR", drop, extra);
 }
 
 c3reg::Registry& registry() {
@@ -172,7 +131,7 @@ TEST_CASE("c3vd folder: a value out of range names config.ini's line, not the YA
   c3reg_test::TempDir tmp("c3vd_range");
   const std::string dir = c3vd_folder_of_fixture(tmp.path(), "a0", "a0 = -5\n");
   CHECK_THAT(load_error(dir), Contains(dir + "/config.ini:18") && Contains("camera.a0"));
-  // Frames of another size than config.ini's: the mask, then (without one) the frame, each naming the width's line.
+  // Frames of another size than config.ini's: the mask, then (with no mask) the frame, each naming the width's line.
   c3reg_test::TempDir tmp3("c3vd_size");
   const std::string dir3 = c3vd_folder_of_fixture(tmp3.path(), "width", "width = 300\n");
   const auto reg = c3reg_test::run_c3reg("register " + dir3 + " --quiet");
@@ -180,8 +139,7 @@ TEST_CASE("c3vd folder: a value out of range names config.ini's line, not the YA
   CHECK_THAT(reg.output, Contains(dir3 + "/mask.png: mask is 338x270, expected 300x270 (the camera's width_px x "
                                          "height_px, " + dir3 + "/config.ini:18 (width))"));
   CHECK_FALSE(fs::exists(dir3 + "/results"));
-  fs::remove(dir3 + "/mask.png");
-  const auto reg2 = c3reg_test::run_c3reg("register " + dir3 + " --quiet");
+  const auto reg2 = c3reg_test::run_c3reg("register " + dir3 + " --quiet --set 'sequence.mask=\"\"'");
   CHECK(reg2.exit_code == 1);
   CHECK_THAT(reg2.output, Contains("/rgb/00") && Contains(".png: frame is 338x270, expected 300x270") &&
                               Contains(dir3 + "/config.ini:18 (width)"));

@@ -11,6 +11,9 @@ namespace c3reg {
 
 cv::Mat load_sequence_mask(const SequenceSettings& s, int width, int height) {
   if (s.mask_path.empty()) return cv::Mat();
+  if (!path_exists(s.mask_path))
+    fail(s.mask_path + ": no such file (the scope mask: `c3reg mask` makes it from the frames, or set sequence.mask: "
+                       "\"\" to use every pixel)");
   cv::Mat mask = read_image(s.mask_path);
   if (mask.cols != width || mask.rows != height)
     fail(s.mask_path + ": mask is " + std::to_string(mask.cols) + "x" + std::to_string(mask.rows) + ", expected " +

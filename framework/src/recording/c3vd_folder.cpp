@@ -234,7 +234,7 @@ C3vdImport import_c3vd_folder(const std::string& folder, const std::string& path
     << "  mesh: " << path_of("model.obj") << "\n"
     << "  rgb_folder: " << path_of("rgb") << "\n"
     << "  rgb_pattern: \"" << rgb_pattern << "\"\n"
-    << "  mask: " << (has_mask ? path_of("mask.png") : "\"\"") << (has_mask ? "" : "  # no mask.png: every pixel") << "\n"
+    << "  mask: " << path_of("mask.png") << (has_mask ? "" : "  # not there yet: `c3reg mask` makes it from the frames") << "\n"
     << "  pose_log: " << path_of("pose.txt") << "  # time, 16 values column-major (s, mm)\n";
   if (ini.has(key_named("fps"))) {
     y << "  frame_rate_hz: " << number_text(ini.number(key_named("fps")), 17) << "\n";
