@@ -37,15 +37,7 @@ std::string c3vd_folder_of_fixture(const std::string& root, const std::string& d
   return c3reg_test::write_c3vd_folder(c3reg_test::small_sequence_dir(), root + "/SAMPLE_DIR", drop, extra);
 }
 
-c3reg::Registry& registry() {
-  static c3reg::Registry r;
-  static bool loaded = false;
-  if (!loaded) {
-    c3reg::load_plugins(&r, {});
-    loaded = true;
-  }
-  return r;
-}
+c3reg::Registry& registry() { return c3reg_test::test_registry(); }
 
 // The error message of loading the folder, or "" if it loads and resolves.
 std::string load_error(const std::string& dir) {

@@ -3,19 +3,12 @@
 #include <yaml-cpp/yaml.h>
 
 #include <catch2/catch.hpp>
-#include <regex>
 
 #include "test_fixture_sequence.h"
 
 using Catch::Matchers::Contains;
 
-namespace {
-double field(const std::string& text, const std::string& key) {
-  std::smatch m;
-  if (!std::regex_search(text, m, std::regex(key + ": ([-0-9.eE+]+)"))) return -1;
-  return std::stod(m[1]);
-}
-}  // namespace
+using c3reg_test::output_field;
 
 TEST_CASE("a small registration reduces the error against the hidden ground truth", "[end-to-end]") {
   const std::string seq = c3reg_test::small_sequence_dir();
@@ -29,8 +22,8 @@ TEST_CASE("a small registration reduces the error against the hidden ground trut
   auto eval = c3reg_test::run_c3reg("evaluate " + out / "result/result.yaml --gt " + seq + "/gt.yaml --initial");
   INFO(eval.output);
   REQUIRE(eval.exit_code == 0);
-  const double r0 = field(eval.output, "initial_rotation_error_deg"), t0 = field(eval.output, "initial_translation_error_mm");
-  const double r1 = field(eval.output, "\nrotation_error_deg"), t1 = field(eval.output, "\ntranslation_error_mm");
+  const double r0 = output_field(eval.output, "initial_rotation_error_deg"), t0 = output_field(eval.output, "initial_translation_error_mm");
+  const double r1 = output_field(eval.output, "\nrotation_error_deg"), t1 = output_field(eval.output, "\ntranslation_error_mm");
   CHECK(r0 > 1.0);
   CHECK(t0 > 1.0);
   CHECK(r1 < 0.5 * r0);

@@ -25,14 +25,7 @@ c3reg::HandEyeSynth synth(int count, uint64_t seed, double noise_deg, double noi
   return c3reg::synthesize_hand_eye_pairs(s);
 }
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const c3reg::Error& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+using c3reg_test::error_of;
 
 // A pair line from A, B (column-major each), for hand-written files.
 std::string pair_line(const Eigen::Isometry3d& A, const Eigen::Isometry3d& B) {

@@ -9,9 +9,14 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <memory>
+#include <regex>
 #include <string>
 #include <vector>
+
+#include "c3reg/error.h"
+#include "c3reg/plugin.h"
 
 namespace c3reg_test {
 
@@ -66,6 +71,34 @@ inline RunResult run_shell(const std::string& command) {
 // Runs the built c3reg program with `args` (shell words) and captures its output.
 inline RunResult run_c3reg(const std::string& args) {
   return run_shell(std::string(C3REG_BINARY_DIR) + "/bin/c3reg " + args);
+}
+
+// The message of the c3reg::Error that f throws, or "" when it throws none.
+inline std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const c3reg::Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// The build tree's plugins, loaded once per test process.
+inline c3reg::Registry& test_registry() {
+  static c3reg::Registry registry;
+  static bool loaded = false;
+  if (!loaded) {
+    c3reg::load_plugins(&registry, {});
+    loaded = true;
+  }
+  return registry;
+}
+
+// The number printed after "KEY: " in a command's output (the first match), or -1 when there is none.
+inline double output_field(const std::string& text, const std::string& key) {
+  std::smatch m;
+  if (!std::regex_search(text, m, std::regex(key + ": ([-0-9.eE+]+)"))) return -1;
+  return std::stod(m[1]);
 }
 
 }  // namespace c3reg_test

@@ -8,7 +8,6 @@
 #include <yaml-cpp/yaml.h>
 
 #include <filesystem>
-#include <regex>
 
 #include "c3reg/recording/c3vd_folder.h"
 #include "c3vd_fixture.h"
@@ -17,15 +16,7 @@
 
 using Catch::Matchers::Contains;
 
-namespace {
-
-double field(const std::string& text, const std::string& key) {
-  std::smatch m;
-  if (!std::regex_search(text, m, std::regex(key + ": ([-0-9.eE+]+)"))) return -1;
-  return std::stod(m[1]);
-}
-
-}  // namespace
+using c3reg_test::output_field;
 
 TEST_CASE("workflow: raw C3VD folder -> mask -> sync -> register -> rendergt", "[workflow]") {
   c3reg_test::TempDir tmp("workflow");
@@ -60,7 +51,7 @@ TEST_CASE("workflow: raw C3VD folder -> mask -> sync -> register -> rendergt", "
   const auto sync = c3reg_test::run_c3reg("sync " + dir);
   INFO(sync.output);
   REQUIRE(sync.exit_code == 0);
-  const double found_start_s = field(sync.output, "time_offset_s");
+  const double found_start_s = output_field(sync.output, "time_offset_s");
   CHECK(std::abs(found_start_s - true_start_s) < frame_s);
   CHECK(std::stod(c3reg::read_c3vd_ini(dir + "/config.ini").at("poseStartTime").values[0]) ==
         Approx(found_start_s).margin(1e-8));
@@ -73,8 +64,8 @@ TEST_CASE("workflow: raw C3VD folder -> mask -> sync -> register -> rendergt", "
   const auto eval = c3reg_test::run_c3reg("evaluate " + dir + "/results/result.yaml --gt " + seq + "/gt.yaml --initial");
   INFO(eval.output);
   REQUIRE(eval.exit_code == 0);
-  const double r0 = field(eval.output, "initial_rotation_error_deg"), r1 = field(eval.output, "\nrotation_error_deg");
-  const double t0 = field(eval.output, "initial_translation_error_mm"), t1 = field(eval.output, "\ntranslation_error_mm");
+  const double r0 = output_field(eval.output, "initial_rotation_error_deg"), r1 = output_field(eval.output, "\nrotation_error_deg");
+  const double t0 = output_field(eval.output, "initial_translation_error_mm"), t1 = output_field(eval.output, "\ntranslation_error_mm");
   CHECK(r1 < 0.5 * r0);
   CHECK(t1 < 0.5 * t0);
 

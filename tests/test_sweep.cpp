@@ -33,24 +33,8 @@ std::vector<std::string> lines_of(const std::string& text) {
   return out;
 }
 
-const c3reg::Registry& bundled_registry() {
-  static c3reg::Registry registry;
-  static bool loaded = false;
-  if (!loaded) {
-    c3reg::load_plugins(&registry, {});
-    loaded = true;
-  }
-  return registry;
-}
-
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const c3reg::Error& e) {
-    return e.what();
-  }
-  return "";
-}
+const c3reg::Registry& bundled_registry() { return c3reg_test::test_registry(); }
+using c3reg_test::error_of;
 
 }  // namespace
 

@@ -43,10 +43,7 @@ std::string sequence_a() { return sync_sequence("sync_complex", "complex", 3, kO
 std::string sequence_b() { return sync_sequence("sync_moderate", "moderate", 12, kOffsetB); }
 
 c3reg::RunConfig run_of(const std::string& seq) {
-  static c3reg::Registry registry;
-  static bool loaded = false;
-  if (!loaded) c3reg::load_plugins(&registry, {}), loaded = true;
-  return c3reg::resolve_run_config(c3reg::Config::load(seq + "/config.yaml", {}), registry);
+  return c3reg::resolve_run_config(c3reg::Config::load(seq + "/config.yaml", {}), c3reg_test::test_registry());
 }
 
 c3reg::SyncOptions small_options() {
@@ -55,14 +52,7 @@ c3reg::SyncOptions small_options() {
   return o;
 }
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const c3reg::Error& e) {
-    return e.what();
-  }
-  return "";
-}
+using c3reg_test::error_of;
 
 // The first `lines` samples of a log, as another log file.
 std::string truncated_log(const std::string& from, const std::string& to, int lines) {
