@@ -135,6 +135,13 @@ TEST_CASE("c3vd folder: a value out of range names config.ini's line, not the YA
   CHECK(reg2.exit_code == 1);
   CHECK_THAT(reg2.output, Contains("/rgb/00") && Contains(".png: frame is 338x270, expected 300x270") &&
                               Contains(dir3 + "/config.ini:18 (width)"));
+  // sync and mask, which read the frames first, say the same of the frame.
+  for (const char* command : {"sync ", "mask --out /dev/null/never.png "}) {
+    INFO(command);
+    const auto r = c3reg_test::run_c3reg(command + dir3);
+    CHECK(r.exit_code == 1);
+    CHECK_THAT(r.output, Contains(".png: frame is 338x270, expected 300x270") && Contains(dir3 + "/config.ini:18 (width)"));
+  }
   // A missing model.obj is named.
   c3reg_test::TempDir tmp2("c3vd_nomesh");
   const std::string dir2 = c3vd_folder_of_fixture(tmp2.path());

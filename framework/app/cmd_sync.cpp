@@ -8,6 +8,7 @@
 #include <opencv2/core.hpp>
 
 #include "c3reg/atomic_file.h"
+#include "c3reg/camera_model.h"
 #include "c3reg/chart.h"
 #include "c3reg/error.h"
 #include "c3reg/image_io.h"
@@ -115,6 +116,13 @@ void add_sync_command(CLI::App& app, Action* action) {
       }
       const std::string plot_path = args->plot.empty() ? c3reg::join_path(config.dir(), "sync.png") : args->plot;
 
+      {
+        // Flow needs no intrinsics, but frames of another size than the camera's are a broken recording: say so
+        // here, naming the config line, rather than let the mask check blame the mask.
+        const auto camera = registry.create<c3reg::CameraModel>(run.camera.name, run.camera.params);
+        c3reg::read_rgb_frame(run.sequence.rgb_path(0), camera->width_px(), camera->height_px(),
+                              run.sequence.camera_size_origin);
+      }
       const c3reg::SyncResult r = c3reg::synchronize_sequence(run.sequence, options);
       const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       std::printf("c3reg sync: %d frames, optical flow at %dx%d px, %zu offsets in [%.6f, %.6f] s\n", r.frames_used,

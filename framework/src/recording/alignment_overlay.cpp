@@ -78,7 +78,7 @@ const cv::Mat& AlignmentOverlay::frame_rgb(int frame) {
     fail("frame " + std::to_string(frame) + " is outside the sequence's " + std::to_string(num_frames_) +
          " frames (0 to " + std::to_string(num_frames_ - 1) + ")");
   if (frame != rgb_frame_) {
-    rgb_ = read_rgb_frame(sequence_.rgb_path(frame), camera_->width_px(), camera_->height_px());
+    rgb_ = read_rgb_frame(sequence_.rgb_path(frame), camera_->width_px(), camera_->height_px(), sequence_.camera_size_origin);
     rgb_frame_ = frame;
   }
   return rgb_;

@@ -103,7 +103,7 @@ cv::Mat scope_mask_of_sequence(const SequenceSettings& sequence, int width_px, i
                                const ScopeMaskSettings& settings, std::ostream& log) {
   const std::vector<int> frames = spread_frame_indices(sequence_frame_count(sequence), settings.max_frames);
   ScopeMaskBuilder builder(settings, static_cast<int>(frames.size()));
-  for (int f : frames) builder.add_frame(read_rgb_frame(sequence.rgb_path(f), width_px, height_px));
+  for (int f : frames) builder.add_frame(read_rgb_frame(sequence.rgb_path(f), width_px, height_px, sequence.camera_size_origin));
   log << "mask: " << frames.size() << " frames sampled; a pixel is image where it is brighter than "
       << number_text(settings.threshold) << " in at least " << builder.rank() << " of them\n";
   return builder.mask();

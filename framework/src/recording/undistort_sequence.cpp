@@ -33,12 +33,12 @@ std::string absolute_path(const std::string& path) {
   return std::filesystem::absolute(path).lexically_normal().string();
 }
 
-// Error naming the file and both sizes, as read_rgb_frame says it for the video frames.
-cv::Mat read_sized(const std::string& path, int width_px, int height_px) {
+// Error naming the file, both sizes and where the camera's was set, as read_rgb_frame says it for the video frames.
+cv::Mat read_sized(const std::string& path, int width_px, int height_px, const std::string& size_origin) {
   cv::Mat image = read_image(path);
   if (image.cols != width_px || image.rows != height_px)
     fail(path + ": image is " + std::to_string(image.cols) + "x" + std::to_string(image.rows) + ", expected " +
-         std::to_string(width_px) + "x" + std::to_string(height_px) + " (the camera's size)");
+         std::to_string(width_px) + "x" + std::to_string(height_px) + " (" + size_origin + ")");
   return image;
 }
 
@@ -133,7 +133,7 @@ UndistortReport run_undistort(const RunConfig& run, const Registry& registry, co
   const std::string rgb_out = join_path(out.path(), "rgb");
   make_dirs(rgb_out);
   parallel_for(num_frames, threads, [&](int f) {
-    write_image(join_path(rgb_out, pattern_name(seq.rgb_pattern, f)), map.linear(read_rgb_frame(seq.rgb_path(f), W, H)));
+    write_image(join_path(rgb_out, pattern_name(seq.rgb_pattern, f)), map.linear(read_rgb_frame(seq.rgb_path(f), W, H, seq.camera_size_origin)));
   });
 
   UndistortReport report;
@@ -159,16 +159,17 @@ UndistortReport run_undistort(const RunConfig& run, const Registry& registry, co
     parallel_for(num_frames, threads, [&](int f) {
       auto in = [&](const char* suffix) { return join_path(options.gt_dir, gt::frame_file_name(f, suffix)); };
       auto to = [&](const char* suffix) { return join_path(gt_out, gt::frame_file_name(f, suffix)); };
+      auto sized = [&](const char* suffix) { return read_sized(in(suffix), W, H, seq.camera_size_origin); };
       if (!path_exists(in("depth.tiff"))) return;
       write_image(to("depth.tiff"), encode_depth_u16(map.depth(read_depth_frame(in("depth.tiff"), W, H))));
       if (path_exists(in("normals.tiff")))
         write_image(to("normals.tiff"),
-                    encode_normals_u16(map.nearest(decode_normals_u16(read_sized(in("normals.tiff"), W, H)))));
+                    encode_normals_u16(map.nearest(decode_normals_u16(sized("normals.tiff")))));
       if (path_exists(in("flow.tiff")))
-        write_image(to("flow.tiff"), encode_flow_u16(map.flow(decode_flow_u16(read_sized(in("flow.tiff"), W, H)))));
+        write_image(to("flow.tiff"), encode_flow_u16(map.flow(decode_flow_u16(sized("flow.tiff")))));
       if (path_exists(in("occlusion.png")))
-        write_image(to("occlusion.png"), map.mask(read_sized(in("occlusion.png"), W, H)));
-      if (path_exists(in("diffuse.png"))) write_image(to("diffuse.png"), map.linear(read_sized(in("diffuse.png"), W, H)));
+        write_image(to("occlusion.png"), map.mask(sized("occlusion.png")));
+      if (path_exists(in("diffuse.png"))) write_image(to("diffuse.png"), map.linear(sized("diffuse.png")));
       written[f] = 1;
     });
     for (char w : written) report.gt_frames += w;
