@@ -45,22 +45,6 @@ struct GenerationRow {
   TransformParams delta_params;  // best-so-far relative to the stage centre
 };
 
-cv::Mat scaled_mask(const cv::Mat& mask, const CameraModel& camera) {
-  if (mask.empty()) return mask;
-  cv::Mat out;
-  cv::resize(mask, out, cv::Size(camera.width_px(), camera.height_px()), 0, 0, cv::INTER_AREA);
-  return out > 127;
-}
-
-cv::Mat scaled_image(const cv::Mat& image, const CameraModel& camera) {
-  if (image.cols == camera.width_px() && image.rows == camera.height_px()) return image;
-  // INTER_AREA averages the full-resolution pixels each coarse pixel covers: the network's per-pixel noise is
-  // reduced as a real lower-resolution sensor would (so is a grey frame's), and the sample centres match ScaledCamera's.
-  cv::Mat out;
-  cv::resize(image, out, cv::Size(camera.width_px(), camera.height_px()), 0, 0, cv::INTER_AREA);
-  return out;
-}
-
 cv::Mat overlay_image(const cv::Mat& rgb, const KeyframeFeatures& target, const KeyframeFeatures& rendered) {
   cv::Mat gray, base;
   cv::cvtColor(rgb, gray, cv::COLOR_BGR2GRAY);
@@ -155,8 +139,8 @@ Eigen::Isometry3d run_registration(const RunConfig& run, const Registry& registr
     // terms at the coarsest stage, where the misalignment is largest (a Gaussian pyramid's habit).
     const EdgeSettings& edges = run.edges;
     std::vector<cv::Mat> images_s;
-    for (const auto& image : target_images) images_s.push_back(scaled_image(image, *stage_camera));
-    auto objective = std::make_unique<EdgeObjective>(*renderer, *loss, *stage_camera, scaled_mask(mask, *stage_camera),
+    for (const auto& image : target_images) images_s.push_back(image_at_camera_size(image, *stage_camera));
+    auto objective = std::make_unique<EdgeObjective>(*renderer, *loss, *stage_camera, mask_at_camera_size(mask, *stage_camera),
                                                      edges, T_world_camera, images_s, T_current, half_range,
                                                      run.threads, domain);
     const ComponentChoice& stage_optimizer = run.optimizer_stages[stage];

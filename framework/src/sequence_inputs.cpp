@@ -24,6 +24,20 @@ cv::Mat load_sequence_mask(const SequenceSettings& s, int width, int height) {
   return mask > 127;
 }
 
+cv::Mat mask_at_camera_size(const cv::Mat& mask, const CameraModel& camera) {
+  if (mask.empty()) return mask;
+  cv::Mat out;
+  cv::resize(mask, out, cv::Size(camera.width_px(), camera.height_px()), 0, 0, cv::INTER_AREA);
+  return out > 127;
+}
+
+cv::Mat image_at_camera_size(const cv::Mat& image, const CameraModel& camera) {
+  if (image.cols == camera.width_px() && image.rows == camera.height_px()) return image;
+  cv::Mat out;
+  cv::resize(image, out, cv::Size(camera.width_px(), camera.height_px()), 0, 0, cv::INTER_AREA);
+  return out;
+}
+
 int sequence_frame_count(const SequenceSettings& s) {
   if (s.num_frames > 0) return s.num_frames;
   int n = 0;

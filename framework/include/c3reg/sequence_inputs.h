@@ -3,6 +3,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "c3reg/camera_model.h"
 #include "c3reg/run_config.h"
 
 namespace c3reg {
@@ -10,6 +11,13 @@ namespace c3reg {
 // The sequence's mask as CV_8U 0/255 (non-zero = usable image), or an empty Mat when the sequence has none.
 // Error naming the file when it is missing, unreadable or not width x height.
 cv::Mat load_sequence_mask(const SequenceSettings& sequence, int width_px, int height_px);
+
+// A coarse-to-fine stage's (or a preview's) inputs at its camera's size, as the registration makes them. The mask
+// (CV_8U 0/255; empty stays empty): area-averaged, then image where over half. An image (depth, grey): area-averaged,
+// so the per-pixel noise of the full frame drops as a real lower-resolution sensor's would, with sample centres
+// matching ScaledCamera's; returned as it is when already that size.
+cv::Mat mask_at_camera_size(const cv::Mat& mask, const CameraModel& camera);
+cv::Mat image_at_camera_size(const cv::Mat& image, const CameraModel& camera);
 
 // sequence.num_frames when set, else the number of consecutive RGB frames from frame 0 (Error naming the first
 // frame's path when there is none).

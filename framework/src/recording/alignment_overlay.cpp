@@ -55,12 +55,8 @@ AlignmentOverlay::AlignmentOverlay(const RunConfig& run, const Registry& registr
   if (!mask_full_.empty()) outside_mask_ = mask_full_ == 0;
   preview_camera_ = preview_scale == 1.0 ? camera_ : std::make_shared<ScaledCamera>(camera_, preview_scale);
   const int w = preview_camera_->width_px(), h = preview_camera_->height_px();
-  cv::Mat mask_preview(h, w, CV_8U, cv::Scalar(255));
-  if (!mask_full_.empty()) {
-    // As the registration scales its mask: area-averaged, then thresholded at half.
-    cv::resize(mask_full_, mask_preview, cv::Size(w, h), 0, 0, cv::INTER_AREA);
-    mask_preview = mask_preview > 127;
-  }
+  const cv::Mat mask_preview =
+      mask_full_.empty() ? cv::Mat(h, w, CV_8U, cv::Scalar(255)) : mask_at_camera_size(mask_full_, *preview_camera_);
   rays_ = make_ray_table(*preview_camera_, mask_full_.empty() ? cv::Mat() : mask_preview);
   valid_ = make_valid_mask(mask_preview, edges_.border_erosion_px);
   mesh_ = load_obj(sequence_.mesh_path);
@@ -98,9 +94,7 @@ const cv::Mat& AlignmentOverlay::target_edges(int frame) {
     fail("depth estimator '" + depth_estimator_name_ + "' returned a " + std::to_string(depth.cols) + "x" +
          std::to_string(depth.rows) + " image for frame " + std::to_string(frame) + ", expected " +
          std::to_string(in.width_px) + "x" + std::to_string(in.height_px) + " float depth");
-  cv::Mat depth_preview = depth;
-  if (depth.cols != rays_.width_px || depth.rows != rays_.height_px)
-    cv::resize(depth, depth_preview, cv::Size(rays_.width_px, rays_.height_px), 0, 0, cv::INTER_AREA);
+  const cv::Mat depth_preview = image_at_camera_size(depth, *preview_camera_);
   KeyframeFeatures features;
   compute_edge_features(depth_preview, valid_, edges_, kNeedEdges, &features);
   target_edges_ = features.edges.clone();
