@@ -197,6 +197,7 @@ void add_calibrate_commands(CLI::App& app, Action* action) {
   auto* calibrate = app.add_subcommand("calibrate", "Calibrations of a real recording setup");
   calibrate->require_subcommand(1);
   add_handeye_command(*calibrate, action);
+  add_calibrate_omni_command(*calibrate, action);
   add_synth_pairs_command(*calibrate, action);
 }
 

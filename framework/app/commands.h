@@ -24,6 +24,7 @@ void add_bench_compare_command(CLI::App& bench, Action* action);  // `c3reg benc
 // Real recordings: from raw files to a registered sequence.
 void add_sync_command(CLI::App& app, Action* action);        // `c3reg sync`: video / pose-log time offset
 void add_calibrate_commands(CLI::App& app, Action* action);  // `c3reg calibrate handeye`
+void add_calibrate_omni_command(CLI::App& calibrate, Action* action);  // `c3reg calibrate omni`
 void add_mask_command(CLI::App& app, Action* action);        // `c3reg mask`: the scope's corner mask
 void add_undistort_command(CLI::App& app, Action* action);   // `c3reg undistort`: omni -> pinhole
 void add_align_command(CLI::App& app, Action* action);       // `c3reg align`: manual initial transform
