@@ -107,11 +107,7 @@ Eigen::Isometry3d run_registration(const RunConfig& run, const Registry& registr
       cv::pow(grey, 2.2, target_images[k]);
       continue;
     }
-    cv::Mat& depth = target_images[k] = depth_estimator->estimate(in);
-    if (depth.type() != CV_32F || depth.cols != W || depth.rows != H)
-      fail("depth estimator '" + run.depth_estimator.name + "' returned a " + std::to_string(depth.cols) + "x" +
-           std::to_string(depth.rows) + " image for frame " + std::to_string(keyframes[k]) + ", expected " +
-           std::to_string(W) + "x" + std::to_string(H) + " float depth");
+    target_images[k] = estimate_target_depth(*depth_estimator, run.depth_estimator.name, in);
   }
   const auto t_mesh = Clock::now();
   Mesh mesh = load_obj(seq.mesh_path);

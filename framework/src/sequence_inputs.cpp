@@ -38,6 +38,15 @@ cv::Mat image_at_camera_size(const cv::Mat& image, const CameraModel& camera) {
   return out;
 }
 
+cv::Mat estimate_target_depth(const DepthEstimator& estimator, const std::string& name, const KeyframeInput& in) {
+  cv::Mat depth = estimator.estimate(in);
+  if (depth.type() != CV_32F || depth.cols != in.width_px || depth.rows != in.height_px)
+    fail("depth estimator '" + name + "' returned a " + std::to_string(depth.cols) + "x" + std::to_string(depth.rows) +
+         " image for frame " + std::to_string(in.frame_index) + ", expected " + std::to_string(in.width_px) + "x" +
+         std::to_string(in.height_px) + " float depth");
+  return depth;
+}
+
 int sequence_frame_count(const SequenceSettings& s) {
   if (s.num_frames > 0) return s.num_frames;
   int n = 0;

@@ -4,6 +4,7 @@
 #include <opencv2/core.hpp>
 
 #include "c3reg/camera_model.h"
+#include "c3reg/depth_estimator.h"
 #include "c3reg/run_config.h"
 
 namespace c3reg {
@@ -18,6 +19,10 @@ cv::Mat load_sequence_mask(const SequenceSettings& sequence, int width_px, int h
 // matching ScaledCamera's; returned as it is when already that size.
 cv::Mat mask_at_camera_size(const cv::Mat& mask, const CameraModel& camera);
 cv::Mat image_at_camera_size(const cv::Mat& image, const CameraModel& camera);
+
+// The estimator's target depth for a keyframe, checked: CV_32F of the keyframe's width_px x height_px, else Error
+// naming the estimator (`name`, as configured) and the frame.
+cv::Mat estimate_target_depth(const DepthEstimator& estimator, const std::string& name, const KeyframeInput& keyframe);
 
 // sequence.num_frames when set, else the number of consecutive RGB frames from frame 0 (Error naming the first
 // frame's path when there is none).

@@ -89,11 +89,7 @@ const cv::Mat& AlignmentOverlay::target_edges(int frame) {
   in.sequence_dir = sequence_.dir;
   in.width_px = camera_->width_px();
   in.height_px = camera_->height_px();
-  cv::Mat depth = depth_estimator_->estimate(in);
-  if (depth.type() != CV_32F || depth.cols != in.width_px || depth.rows != in.height_px)
-    fail("depth estimator '" + depth_estimator_name_ + "' returned a " + std::to_string(depth.cols) + "x" +
-         std::to_string(depth.rows) + " image for frame " + std::to_string(frame) + ", expected " +
-         std::to_string(in.width_px) + "x" + std::to_string(in.height_px) + " float depth");
+  const cv::Mat depth = estimate_target_depth(*depth_estimator_, depth_estimator_name_, in);
   const cv::Mat depth_preview = image_at_camera_size(depth, *preview_camera_);
   KeyframeFeatures features;
   compute_edge_features(depth_preview, valid_, edges_, kNeedEdges, &features);
