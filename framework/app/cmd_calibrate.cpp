@@ -106,11 +106,6 @@ void warn_if_misfit(const c3reg::HandEyeCalibration& c, const std::vector<c3reg:
               << " deg): check that each line pairs a robot and a camera pose taken at the same time\n";
 }
 
-void refuse_existing(const std::string& path, bool overwrite) {
-  if (!overwrite && c3reg::path_exists(path))
-    c3reg::fail(path + ": exists; pass --overwrite to replace it (nothing was written)");
-}
-
 void add_handeye_command(CLI::App& calibrate, Action* action) {
   struct Args {
     std::string pairs, out;
@@ -192,6 +187,11 @@ void add_synth_pairs_command(CLI::App& calibrate, Action* action) {
 }
 
 }  // namespace
+
+void refuse_existing(const std::string& path, bool overwrite) {
+  if (!overwrite && c3reg::path_exists(path))
+    c3reg::fail(path + ": exists; pass --overwrite to replace it (nothing was written)");
+}
 
 void add_calibrate_commands(CLI::App& app, Action* action) {
   auto* calibrate = app.add_subcommand("calibrate", "Calibrations of a real recording setup");

@@ -139,8 +139,7 @@ void add_calibrate_omni_command(CLI::App& calibrate, Action* action) {
       if (!args->size.empty()) std::tie(width, height) = parse_size(args->size, "--size", 1, "1350x1080");
       const std::string out =
           args->out.empty() ? c3reg::join_path(c3reg::parent_dir(args->images.front()), "camera.yaml") : args->out;
-      if (!args->overwrite && c3reg::path_exists(out))
-        c3reg::fail(out + ": exists; pass --overwrite to replace it (nothing was written)");
+      refuse_existing(out, args->overwrite);
 
       std::vector<std::vector<cv::Point2f>> views;
       std::vector<std::string> names;
