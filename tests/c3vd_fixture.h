@@ -21,11 +21,6 @@ inline std::vector<double> doubles(const YAML::Node& n) {
   return out;
 }
 
-inline std::string comma_list(const std::vector<double>& values) {
-  std::string out;
-  for (std::size_t i = 0; i < values.size(); ++i) out += (i ? ", " : "") + c3reg::number_text(values[i], 17);
-  return out;
-}
 
 // Writes folder `dir` from sequence folder `seq`. `drop` leaves a key out of config.ini and `extra` appends lines
 // (so tests can break one key); with_mask = false leaves mask.png out, as for a folder still to be masked.
@@ -41,7 +36,7 @@ inline std::string write_c3vd_folder(const std::string& seq, const std::string& 
   fs::create_directory_symlink(seq + "/depth", dir + "/depth");
   const YAML::Node cam = cfg["camera"];
   auto column_major = [&](const char* key) {
-    return comma_list(c3reg::matrix_column_major(c3reg::isometry_from_row_major(doubles(cfg["sequence"][key]), key)));
+    return c3reg::number_list_text(c3reg::matrix_column_major(c3reg::isometry_from_row_major(doubles(cfg["sequence"][key]), key)));
   };
   std::ostringstream ini;
   ini << "; C3VD working folder made from a c3reg synthetic sequence\n";
@@ -56,7 +51,7 @@ inline std::string write_c3vd_folder(const std::string& seq, const std::string& 
   put("A_cal", column_major("A_cal"));
   put("B_cal", column_major("B_cal"));
   put("X", column_major("X"));
-  put("modelTransform", comma_list(doubles(cfg["sequence"]["initial_transform"])));
+  put("modelTransform", c3reg::number_list_text(doubles(cfg["sequence"]["initial_transform"])));
   put("poseStartTime", cfg["sequence"]["pose_start_time_s"].Scalar());
   ini << extra;
   write_file(dir + "/config.ini", ini.str());

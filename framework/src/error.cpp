@@ -19,6 +19,12 @@ std::string number_text(double value, int significant_digits) {
   return buf;
 }
 
+std::string number_list_text(const std::vector<double>& values, const std::string& separator) {
+  std::string out;
+  for (std::size_t i = 0; i < values.size(); ++i) out += (i ? separator : "") + number_text(values[i], 17);
+  return out;
+}
+
 void fail_at(const std::string& file, int line, const std::string& message) {
   throw Error(located(file, line, message));
 }

@@ -4,6 +4,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace c3reg {
 
@@ -17,6 +18,8 @@ std::string located(const std::string& file, int line, const std::string& messag
 [[noreturn]] void fail(const std::string& message);
 // A number for a message: printf's %g with this many significant digits (17 reads back exactly).
 std::string number_text(double value, int significant_digits = 6);
+// Values joined by `separator`, each with 17 significant digits, so a list written into a config reads back exactly.
+std::string number_list_text(const std::vector<double>& values, const std::string& separator = ", ");
 [[noreturn]] void fail_at(const std::string& file, int line, const std::string& message);
 
 }  // namespace c3reg

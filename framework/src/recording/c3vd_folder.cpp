@@ -143,11 +143,7 @@ const IniKey& key_named(const std::string& name) {
   fail("internal error: no config.ini key " + name);
 }
 
-std::string list_text(const std::vector<double>& values) {
-  std::string out = "[";
-  for (std::size_t i = 0; i < values.size(); ++i) out += (i ? ", " : "") + number_text(values[i], 17);
-  return out + "]";
-}
+std::string list_text(const std::vector<double>& values) { return "[" + number_list_text(values) + "]"; }
 
 // The rgb/ frames are named 0000.png (README) or 0.png (the authors' align program reads to_string(frame)).
 std::string frame_pattern(const std::string& folder, const std::string& sub) {

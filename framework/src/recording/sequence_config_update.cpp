@@ -34,10 +34,7 @@ std::string join_lines(const std::vector<std::string>& lines) {
 }
 
 std::string value_text(const std::vector<double>& value, bool list) {
-  if (!list) return number_text(value[0], 17);
-  std::string out = "[";
-  for (std::size_t i = 0; i < value.size(); ++i) out += (i ? ", " : "") + number_text(value[i], 17);
-  return out + "]";
+  return list ? "[" + number_list_text(value) + "]" : number_text(value[0], 17);
 }
 
 int indent_of(const std::string& line) {
@@ -165,9 +162,8 @@ void update_sequence_config(const Config& config, SequenceValue key, const std::
   const bool ini = path.size() >= 4 && path.compare(path.size() - 4, 4, ".ini") == 0;
   std::string updated;
   if (ini) {
-    std::string list;  // config.ini lists are bare comma-separated values
-    for (std::size_t i = 0; i < value.size(); ++i) list += (i ? "," : "") + number_text(value[i], 17);
-    updated = update_ini(text, transform ? "modelTransform" : "poseStartTime", list);
+    // config.ini lists are bare comma-separated values.
+    updated = update_ini(text, transform ? "modelTransform" : "poseStartTime", number_list_text(value, ","));
   } else {
     const std::string name = transform ? "initial_transform" : "pose_start_time_s";
     updated = update_yaml(path, text, name, value_text(value, transform));
