@@ -22,6 +22,30 @@ TEST_CASE("edge objective: unit box round trip, and rotations keep the keyframe 
   CHECK((moved - scene.T_world_model * pivot_model).norm() < 1e-9);
 }
 
+TEST_CASE("edge objective: the seen-surface pivot is the centroid of what the keyframes see, and stays in place") {
+  Scene scene;
+  c3reg::EdgeSettings edges;
+  edges.sigma_px = 2;
+  const c3reg::EdgeObjective objective(scene.renderer, scene.loss, scene.camera, cv::Mat(), edges, scene.T_world_camera,
+                                       scene.target, scene.T_world_model, scene.half_range, 1,
+                                       c3reg::FeatureDomain::Depth, c3reg::RotationPivot::SeenSurface);
+  const Eigen::Vector3d pivot = objective.pivot_model_mm();
+  // The cameras sit at x = -6, 0, 6 about a scene symmetric in x, so the centroid has x = 0; every hit lies on the
+  // box's face (z = 40), its sides or the wall (z = 60), so 40 < z < 60; the cameras' own pivot is (0, 2, 0).
+  CHECK(std::abs(pivot.x()) < 1e-3);
+  CHECK(pivot.z() > 40);
+  CHECK(pivot.z() < 60);
+  // Each camera sees y in 2 ± 30 at the wall (f = 120 px over half a height of 60 px): the centroid lies inside.
+  CHECK(std::abs(pivot.y() - 2) < 30);
+  Eigen::VectorXd rotation_only(6);
+  rotation_only << 0.5, -0.5, 0.5, 0, 0, 0;
+  const Eigen::Vector3d moved = objective.model_transform(rotation_only) * pivot;
+  CHECK((moved - scene.T_world_model * pivot).norm() < 1e-9);
+  CHECK((objective.unit_point(objective.model_transform(rotation_only)) - rotation_only).norm() < 1e-9);
+  CHECK(c3reg::rotation_pivot_from_name("seen") == c3reg::RotationPivot::SeenSurface);
+  CHECK_THROWS_WITH(c3reg::rotation_pivot_from_name("origin"), Catch::Contains("expected cameras or seen"));
+}
+
 TEST_CASE("edge objective: the loss is least at the transform the targets were rendered with") {
   Scene scene;
   c3reg::EdgeObjective objective = scene.objective(scene.T_world_model);

@@ -15,7 +15,8 @@ EdgeObjective::EdgeObjective(const Renderer& renderer, const Loss& loss, const C
                              const cv::Mat& scope_mask, const EdgeSettings& edges,
                              const std::vector<Eigen::Isometry3d>& T_world_camera,
                              const std::vector<cv::Mat>& target_images, const Eigen::Isometry3d& T_center,
-                             const TransformParams& half_range, int threads, FeatureDomain domain)
+                             const TransformParams& half_range, int threads, FeatureDomain domain,
+                             RotationPivot pivot)
     : renderer_(renderer),
       loss_(loss),
       edges_(edges),
@@ -63,6 +64,24 @@ EdgeObjective::EdgeObjective(const Renderer& renderer, const Loss& loss, const C
   pivot_model_mm_.setZero();
   for (const auto& B : T_world_camera) pivot_model_mm_ += (T_center_.inverse() * B).translation();
   pivot_model_mm_ /= static_cast<double>(T_world_camera.size());
+  if (pivot == RotationPivot::SeenSurface) {
+    // K renders at the centre, once per objective: nothing next to the thousands of candidates it scores. A centre
+    // that sees no surface at all keeps the cameras' pivot (the search then has nothing to align anyway).
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    long hits = 0;
+    RenderResult render;
+    for (const auto& kf : keyframes_) {
+      renderer_.render(rays_, T_center_.inverse() * kf.T_world_camera, kRenderDepth | kRenderHitPoint, &render);
+      for (int v = 0; v < render.depth_mm.rows; ++v)
+        for (int u = 0; u < render.depth_mm.cols; ++u)
+          if (render.depth_mm.at<float>(v, u) > 0 && valid_.at<uint8_t>(v, u)) {
+            const cv::Vec3f& p = render.hit_point_model.at<cv::Vec3f>(v, u);
+            sum += Eigen::Vector3d(p[0], p[1], p[2]);
+            ++hits;
+          }
+    }
+    if (hits > 0) pivot_model_mm_ = sum / static_cast<double>(hits);
+  }
 }
 
 Eigen::Isometry3d EdgeObjective::model_transform(const Eigen::VectorXd& x_unit) const {
@@ -162,6 +181,16 @@ FeatureDomain feature_domain_from_name(const std::string& name) {
 
 const char* feature_domain_name(FeatureDomain domain) {
   return domain == FeatureDomain::Depth ? "depth" : "colour";
+}
+
+RotationPivot rotation_pivot_from_name(const std::string& name) {
+  if (name == "cameras") return RotationPivot::KeyframeCameras;
+  if (name == "seen") return RotationPivot::SeenSurface;
+  fail("unknown rotation pivot '" + name + "': expected cameras or seen");
+}
+
+const char* rotation_pivot_name(RotationPivot pivot) {
+  return pivot == RotationPivot::KeyframeCameras ? "cameras" : "seen";
 }
 
 }  // namespace c3reg

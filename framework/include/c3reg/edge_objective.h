@@ -2,9 +2,10 @@
 // pose, take its blurred Canny edges, and average the loss against the keyframes' target features. The optimizer's
 // unit box [-1, 1]^6 maps linearly to ± bounds about a centre transform (the paper's scaling of θ and t).
 //
-// The rotation of a candidate turns the model about the keyframe cameras' mean position, not about the model's
+// The rotation of a candidate turns the model about a pivot near what the keyframes see, not about the model's
 // origin: a CT mesh's origin can lie hundreds of mm from the colon, and a rotation about it would move the scene
-// in front of the camera by more than the translation bounds, coupling the six parameters.
+// in front of the camera by more than the translation bounds, coupling the six parameters. The pivot is the
+// keyframe cameras' mean position or, closer still, the centroid of the surface they see (RotationPivot).
 #pragma once
 
 #include <Eigen/Geometry>
@@ -28,6 +29,14 @@ enum class FeatureDomain { Depth, Colour };
 FeatureDomain feature_domain_from_name(const std::string& name);  // "depth" | "colour"; Error otherwise
 const char* feature_domain_name(FeatureDomain domain);
 
+// What a candidate's rotation turns about. KeyframeCameras: the keyframe cameras' mean position. SeenSurface: the
+// centroid of the surface the keyframes see at the centre transform, where the edges are; a rotation about it
+// moves the seen surface least, so rotation and translation trade off less (about the cameras, a rotation of θ
+// also shifts a wall at distance d by d·θ, which a translation mimics).
+enum class RotationPivot { KeyframeCameras, SeenSurface };
+RotationPivot rotation_pivot_from_name(const std::string& name);  // "cameras" | "seen"; Error otherwise
+const char* rotation_pivot_name(RotationPivot pivot);
+
 struct ObjectiveKeyframe {
   Eigen::Isometry3d T_world_camera;  // B_k, camera pose from the pose log and hand-eye calibration
   cv::Mat target_image;              // what the target features come from: depth (mm) or grey intensity in [0, 1]
@@ -43,7 +52,8 @@ class EdgeObjective {
   EdgeObjective(const Renderer& renderer, const Loss& loss, const CameraModel& camera, const cv::Mat& scope_mask,
                 const EdgeSettings& edges, const std::vector<Eigen::Isometry3d>& T_world_camera,
                 const std::vector<cv::Mat>& target_images, const Eigen::Isometry3d& T_center,
-                const TransformParams& half_range, int threads, FeatureDomain domain = FeatureDomain::Depth);
+                const TransformParams& half_range, int threads, FeatureDomain domain = FeatureDomain::Depth,
+                RotationPivot pivot = RotationPivot::KeyframeCameras);
 
   // T_world_model of a point of the unit box.
   Eigen::Isometry3d model_transform(const Eigen::VectorXd& x_unit) const;
@@ -67,6 +77,8 @@ class EdgeObjective {
   FeatureDomain domain() const { return domain_; }
   const Eigen::Isometry3d& center() const { return T_center_; }   // T_world_model at x = 0
   const TransformParams& half_range() const { return half_range_; }
+  // The point candidates rotate about, in the model frame at the centre transform (mm).
+  const Eigen::Vector3d& pivot_model_mm() const { return pivot_model_mm_; }
 
   const std::vector<ObjectiveKeyframe>& keyframes() const { return keyframes_; }
   const Loss& loss() const { return loss_; }
@@ -91,7 +103,7 @@ class EdgeObjective {
   std::vector<ObjectiveKeyframe> keyframes_;
   Eigen::Isometry3d T_center_;
   TransformParams half_range_;
-  Eigen::Vector3d pivot_model_mm_;  // mean keyframe camera position in the model frame at T_center
+  Eigen::Vector3d pivot_model_mm_;  // see RotationPivot; in the model frame at T_center
   int threads_;
   FeatureDomain domain_;
   cv::Mat light_gain_;  // colour domain: (r_ref · ray z)² per pixel, so lit = shading · gain / z² (see rendered_image)

@@ -132,8 +132,9 @@ UncertaintyEstimate estimate_uncertainty(const EdgeObjective& objective, const C
   const auto& keyframes = objective.keyframes();
   const std::size_t K = keyframes.size();
   UncertaintyEstimate out;
-  for (const auto& kf : keyframes) out.pivot_model_mm += (T_result.inverse() * kf.T_world_camera).translation();
-  out.pivot_model_mm /= static_cast<double>(K);
+  // The registration's own pivot (its last stage's), so σ and evaluate's per-parameter errors share one
+  // parametrization with the search.
+  out.pivot_model_mm = objective.pivot_model_mm();
   const Eigen::Translation3d to_pivot(out.pivot_model_mm);
 
   const Stencil stencil = make_stencil(settings.step);
