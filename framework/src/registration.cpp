@@ -22,6 +22,7 @@
 #include "c3reg/quality/quality_yaml.h"
 #include "c3reg/registration_inputs.h"
 #include "c3reg/sequence_inputs.h"
+#include "c3reg/stage_candidates.h"
 #include "c3reg/transform_file.h"
 
 namespace c3reg {
@@ -39,7 +40,9 @@ struct StageRecord {
   double stage_loss = 0;
   TransformParams half_range;
   TransformParams best_unit = TransformParams::Zero();  // where the last run ended in its own box
+  Eigen::Vector3d pivot_model_mm = Eigen::Vector3d::Zero();  // what the stage's rotations turned about
   int recentres = 0;
+  std::vector<double> start_losses;  // the stage loss each start reached (one start unless registration.candidates > 1)
   int width_px = 0, height_px = 0;
 };
 
@@ -100,6 +103,7 @@ Eigen::Isometry3d run_registration(const RunConfig& run, const Registry& registr
   // Meshes simplified for their stage; the renderer shares a mesh's faces, so each outlives the stages that use it.
   std::list<SimplifiedMesh> stage_meshes;
   const double nearest_mm = in.domain == FeatureDomain::Depth ? nearest_depth_mm(in.target_images) : 0.0;
+  std::vector<Eigen::Isometry3d> starts{T_initial};  // each stage's starts (registration.candidates of them)
   for (std::size_t stage = 0; stage < n_stages; ++stage) {
     const double scale = run.registration.scales[stage];
     const TransformParams half_range = stage_half_range(run.registration, stage);
@@ -115,55 +119,105 @@ Eigen::Isometry3d run_registration(const RunConfig& run, const Registry& registr
           << number_text(seconds_since(t_simplify), 3) << " s with the BVH)\n";
     }
     const ComponentChoice& stage_optimizer = run.optimizer_stages[stage];
-    StageRecord record;
-    record.scale = scale;
-    record.optimizer = stage_optimizer.name;
-    record.half_range = half_range;
-    record.width_px = camera_s->width_px();
-    record.height_px = camera_s->height_px();
-    std::unique_ptr<EdgeObjective> objective;
-    // A stage whose result lies at a face of its box is run again about that result with the same bounds: the
-    // minimum may lie beyond the face (a start outside the box, as a careless manual alignment gives).
-    for (int attempt = 0;; ++attempt) {
-      objective = make_stage_objective(run, in, stage, T_current, half_range);
-      auto optimizer = registry.create<Optimizer>(stage_optimizer.name, stage_optimizer.params);
-      const auto t_stage = Clock::now();
-      const EdgeObjective& obj = *objective;
-      BatchObjective batch = refuse_flat_objective([&obj](const std::vector<Eigen::VectorXd>& xs) { return obj.evaluate(xs); },
-                                                   "stage " + std::to_string(stage + 1) + " (scale " + number_text(scale) +
-                                                       ", loss '" + run.loss.name + "')");
-      auto on_generation = [&](const GenerationReport& r) {
-        GenerationRow row{static_cast<int>(stage), r, r.best_x.head<6>().cwiseProduct(half_range)};
-        rows.push_back(row);
-        if (!options.quiet)
-          log << "stage " << stage + 1 << "/" << n_stages << " scale " << scale << "  gen " << r.generation
-              << "  evals " << r.evaluations << "  best " << number_text(r.best_value, 8) << "  mean " << number_text(r.mean_value, 8)
-              << "  sigma " << number_text(r.sigma, 3) << "  " << number_text(seconds_since(t_stage), 3) << " s\n"
-              << std::flush;
-      };
-      OptimizerResult result = optimizer->minimize(batch, Eigen::VectorXd::Zero(6), on_generation);
-      record.wall_time_s += seconds_since(t_stage);
-      // Keep the centre if the optimizer did not beat it (a local method can stop on a worse point).
-      const double centre_value = objective->evaluate({Eigen::VectorXd::Zero(6)})[0];
-      const bool improved = result.best_x.size() == 6 && result.best_value <= centre_value;
-      record.best_unit = improved ? TransformParams(result.best_x.head<6>()) : TransformParams::Zero();
-      if (improved) T_current = objective->model_transform(result.best_x);
-      const long evaluations_before = record.result.evaluations;
-      const int generations_before = record.result.generations;
-      record.result = result;
-      record.result.evaluations += evaluations_before;
-      record.result.generations += generations_before;
-      record.stage_loss = std::min(result.best_value, centre_value);
-      const std::string faces = faces_text(record.best_unit, run.registration.face_fraction);
-      log << "stage " << stage + 1 << (attempt > 0 ? " (recentred " + std::to_string(attempt) + ")" : "") << " done: "
-          << stop_reason_name(result.stop_reason) << " (" << result.message << "), " << result.evaluations << " evaluations, "
-          << number_text(record.wall_time_s, 3) << " s, loss " << number_text(record.stage_loss, 8)
-          << (faces.empty() ? "" : ", at a face of its box (" + faces + ")") << "\n";
-      if (faces.empty() || attempt >= run.registration.face_recentres) break;
-      record.recentres = attempt + 1;
+    // One run of the stage from a start: the optimizer in a box about it, run again about its result while that
+    // lies at a face (the minimum may lie beyond: a start outside the box, as a careless manual alignment gives).
+    struct StageRun {
+      StageRecord record;
+      Eigen::Isometry3d T_result;
+      std::unique_ptr<EdgeObjective> objective;
+      std::vector<EvaluatedPoint> evaluated;  // every candidate it scored, for the next stage's starts
+    };
+    auto run_stage_from = [&](const Eigen::Isometry3d& T_start, std::size_t start_index, std::size_t n_starts) {
+      StageRun out;
+      out.T_result = T_start;
+      StageRecord& record = out.record;
+      record.scale = scale;
+      record.optimizer = stage_optimizer.name;
+      record.half_range = half_range;
+      record.width_px = camera_s->width_px();
+      record.height_px = camera_s->height_px();
+      const std::string label = "stage " + std::to_string(stage + 1) +
+                                (n_starts > 1 ? " start " + std::to_string(start_index + 1) + "/" + std::to_string(n_starts) : "");
+      for (int attempt = 0;; ++attempt) {
+        out.objective = make_stage_objective(run, in, stage, out.T_result, half_range);
+        auto optimizer = registry.create<Optimizer>(stage_optimizer.name, stage_optimizer.params);
+        const auto t_stage = Clock::now();
+        const EdgeObjective& obj = *out.objective;
+        std::vector<EvaluatedPoint>& evaluated = out.evaluated;
+        const bool keep_points = stage + 1 < n_stages && run.registration.candidates > 1;
+        BatchObjective batch = refuse_flat_objective(
+            [&obj, &evaluated, keep_points](const std::vector<Eigen::VectorXd>& xs) {
+              std::vector<double> values = obj.evaluate(xs);
+              if (keep_points)
+                for (std::size_t i = 0; i < xs.size(); ++i) evaluated.push_back({obj.model_transform(xs[i]), values[i]});
+              return values;
+            },
+            "stage " + std::to_string(stage + 1) + " (scale " + number_text(scale) + ", loss '" + run.loss.name + "')");
+        auto on_generation = [&](const GenerationReport& r) {
+          GenerationRow row{static_cast<int>(stage), r, r.best_x.head<6>().cwiseProduct(half_range)};
+          rows.push_back(row);
+          if (!options.quiet)
+            log << label << "/" << n_stages << " scale " << scale << "  gen " << r.generation << "  evals " << r.evaluations
+                << "  best " << number_text(r.best_value, 8) << "  mean " << number_text(r.mean_value, 8) << "  sigma "
+                << number_text(r.sigma, 3) << "  " << number_text(seconds_since(t_stage), 3) << " s\n"
+                << std::flush;
+        };
+        OptimizerResult result = optimizer->minimize(batch, Eigen::VectorXd::Zero(6), on_generation);
+        record.wall_time_s += seconds_since(t_stage);
+        record.pivot_model_mm = out.objective->pivot_model_mm();
+        // Keep the centre if the optimizer did not beat it (a local method can stop on a worse point).
+        const double centre_value = out.objective->evaluate({Eigen::VectorXd::Zero(6)})[0];
+        const bool improved = result.best_x.size() == 6 && result.best_value <= centre_value;
+        record.best_unit = improved ? TransformParams(result.best_x.head<6>()) : TransformParams::Zero();
+        if (improved) out.T_result = out.objective->model_transform(result.best_x);
+        const long evaluations_before = record.result.evaluations;
+        const int generations_before = record.result.generations;
+        record.result = result;
+        record.result.evaluations += evaluations_before;
+        record.result.generations += generations_before;
+        record.stage_loss = std::min(result.best_value, centre_value);
+        const std::string faces = faces_text(record.best_unit, run.registration.face_fraction);
+        log << label << (attempt > 0 ? " (recentred " + std::to_string(attempt) + ")" : "") << " done: "
+            << stop_reason_name(result.stop_reason) << " (" << result.message << "), " << result.evaluations
+            << " evaluations, " << number_text(record.wall_time_s, 3) << " s, loss " << number_text(record.stage_loss, 8)
+            << (faces.empty() ? "" : ", at a face of its box (" + faces + ")") << "\n";
+        if (faces.empty() || attempt >= run.registration.face_recentres) break;
+        record.recentres = attempt + 1;
+      }
+      return out;
+    };
+    // Every start runs the whole stage; the lowest loss at this stage's scale wins, and its points give the next
+    // stage's starts. The record sums the work of every start.
+    StageRun best;
+    long evaluations_all = 0;
+    int generations_all = 0;
+    double wall_all = 0;
+    std::vector<double> start_losses;
+    for (std::size_t i = 0; i < starts.size(); ++i) {
+      StageRun r = run_stage_from(starts[i], i, starts.size());
+      evaluations_all += r.record.result.evaluations;
+      generations_all += r.record.result.generations;
+      wall_all += r.record.wall_time_s;
+      start_losses.push_back(r.record.stage_loss);
+      if (!best.objective || r.record.stage_loss < best.record.stage_loss) best = std::move(r);
     }
-    stages.push_back(record);
-    last_objective = std::move(objective);
+    best.record.result.evaluations = evaluations_all;
+    best.record.result.generations = generations_all;
+    best.record.wall_time_s = wall_all;
+    best.record.start_losses = start_losses;
+    T_current = best.T_result;
+    if (stage + 1 < n_stages) {
+      // Starts for the next stage: its winner first, then the best points no one inside another's next-stage box.
+      best.evaluated.push_back({T_current, best.record.stage_loss});
+      const TransformParams separation = stage_half_range(run.registration, stage + 1);
+      starts.clear();
+      for (const auto& p : distinct_best_points(std::move(best.evaluated), static_cast<std::size_t>(run.registration.candidates),
+                                                best.objective->pivot_model_mm(), separation))
+        starts.push_back(p.T_world_model);
+      if (starts.empty()) starts.push_back(T_current);
+    }
+    stages.push_back(best.record);
+    last_objective = std::move(best.objective);
     last_camera = camera_s;
   }
   // The quality report and the overlays look at the mesh itself, not a stage's simplification of it.
@@ -241,6 +295,8 @@ Eigen::Isometry3d run_registration(const RunConfig& run, const Registry& registr
     n["result_in_box"] = std::vector<double>(s.best_unit.data(), s.best_unit.data() + 6);
     n["result_in_box"].SetStyle(YAML::EmitterStyle::Flow);
     n["recentres"] = s.recentres;
+    n["start_losses"] = flow_list(s.start_losses);
+    n["pivot_model_mm"] = flow_list({s.pivot_model_mm.x(), s.pivot_model_mm.y(), s.pivot_model_mm.z()});
     n["nonfinite_values"] = s.result.n_nonfinite;
     n["optimizer_runs"] = static_cast<long>(std::max<std::size_t>(1, s.result.restarts.size()));
     result["stages"].push_back(n);

@@ -86,7 +86,7 @@ std::unique_ptr<EdgeObjective> make_stage_objective(const RunConfig& run, const 
   return std::make_unique<EdgeObjective>(*inputs.renderer, *inputs.loss, *camera,
                                          mask_at_camera_size(inputs.mask, *camera), run.edges,
                                          inputs.T_world_camera, images_s, T_center, half_range, run.threads,
-                                         inputs.domain);
+                                         inputs.domain, rotation_pivot_from_name(run.registration.pivot));
 }
 
 }  // namespace c3reg

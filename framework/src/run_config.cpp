@@ -71,6 +71,13 @@ const std::vector<SectionSpec>& framework_sections() {
         ParamSpec::Choice("domain", "depth", {"depth", "colour"},
                           "depth: edges of estimated vs rendered depth (the paper); colour: edges of the grey frame "
                           "vs a Lambertian render with the light at the camera (the paper's baseline)"),
+        ParamSpec::Int("candidates", 1, 1, 20,
+                       "starts each later stage runs from: the best distinct points the stage before evaluated (no "
+                       "one inside another's box); the lowest loss wins. 1 = refine the previous stage's result only"),
+        ParamSpec::Choice("pivot", "cameras", {"cameras", "seen"},
+                          "what a candidate's rotation turns about: the keyframe cameras' mean position, or the "
+                          "centroid of the surface they see at the stage's centre (less trade-off between rotation "
+                          "and translation)"),
         ParamSpec::Double("face_fraction", 0.95, 0.5, 1, "",
                           "a stage whose result lies beyond this fraction of a bound ended at a face of its box"),
         ParamSpec::Int("face_recentres", 2, 0, 20,
@@ -222,6 +229,8 @@ RunConfig resolve_run_config(Config config, const Registry& registry) {
   run.registration.simplify_px = reg.get_double("simplify_px");
   run.registration.write_overlays = reg.get_bool("write_overlays");
   run.registration.domain = reg.get_string("domain");
+  run.registration.pivot = reg.get_string("pivot");
+  run.registration.candidates = static_cast<int>(reg.get_int("candidates"));
   run.registration.face_fraction = reg.get_double("face_fraction");
   run.registration.face_recentres = static_cast<int>(reg.get_int("face_recentres"));
 

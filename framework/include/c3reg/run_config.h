@@ -45,6 +45,8 @@ struct RegistrationSettings {
   double simplify_px = 0;             // per-stage mesh simplification bound, in stage pixels (0 = full mesh)
   bool write_overlays = true;
   std::string domain = "depth";       // FeatureDomain name: "depth" (the paper's method) or "colour" (its baseline)
+  int candidates = 1;                 // starts of each later stage (stage_candidates.h)
+  std::string pivot = "cameras";      // RotationPivot name: "cameras" or "seen" (edge_objective.h)
   double face_fraction = 0.95;        // |x_i| beyond this fraction of the bound: the stage ended at a face
   int face_recentres = 2;             // re-runs of a stage about its result when it ends at a face
 };
