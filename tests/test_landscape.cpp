@@ -141,10 +141,10 @@ TEST_CASE("c3reg landscape: files whose minima match landscape.yaml; bad argumen
   const std::string fresh = dir.path() + "/never";
   for (const auto& [args, message] : std::vector<std::pair<std::string, std::string>>{
            {base + " --out " + out, "exists"},
-           {base + " --out " + fresh + " --stages 4", "--stages 4: expected a stage number from 1 to 3"},
+           {base + " --out " + fresh + " --stages 3", "--stages 3: expected a stage number from 1 to 2"},
            {base + " --out " + fresh + " --pair alpha,roll", "unknown parameter 'roll'"},
            {base + " --out " + fresh + " --pair alpha", "expected two parameter names"},
-           {base + " --out " + fresh + " --points 41,21", "one per chosen stage (3), got 2"},
+           {base + " --out " + fresh + " --points 41,21,11", "one per chosen stage (2), got 3"},
            {"landscape " + seq + "/config.yaml --transform " + seq + "/config.yaml --out " + fresh,
             "has no 'final_transform' or 'ground_truth_transform'"}}) {
     const auto bad = c3reg_test::run_c3reg(args);

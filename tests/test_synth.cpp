@@ -16,6 +16,7 @@
 #include "c3reg/mesh.h"
 #include "c3reg/synth/centerline.h"
 #include "c3reg/synth/phantom.h"
+#include "c3reg/synth/sequence.h"
 #include "c3reg/synth/trajectory.h"
 
 using namespace c3reg::synth;
@@ -396,4 +397,15 @@ TEST_CASE("trajectory: refuses times that leave the centreline and mismatched ra
                   c3reg::Error);
   const std::vector<double> narrow(line.size(), 5.0);  // 0.7 * 5 mm - 4 mm < 0: no room for the camera
   CHECK_THROWS_AS(make_trajectory(line, narrow, TrajectoryType::Moderate, {0.0}, settings), c3reg::Error);
+}
+
+TEST_CASE("sequence config: stage images about 169, 338 and 675 px wide whatever the resolution", "[synth]") {
+  using c3reg::synth::stage_scales_for_width;
+  CHECK(stage_scales_for_width(1350) == std::vector<double>{0.125, 0.25, 0.5});  // the paper's recordings
+  CHECK(stage_scales_for_width(675) == std::vector<double>{0.25, 0.5, 1.0});
+  const std::vector<double> quarter = stage_scales_for_width(338);  // 337.5 / 338 is within 5 % of 1
+  REQUIRE(quarter.size() == 2);
+  CHECK(quarter[0] == Approx(168.75 / 338));
+  CHECK(quarter[1] == 1.0);
+  CHECK(stage_scales_for_width(160) == std::vector<double>{1.0});  // never above full resolution
 }
