@@ -34,8 +34,10 @@ edges:
 registration:
   rotation_bound_rad: 0.1      # ± about T_initial (the paper)
   translation_bound_mm: 7.5
-  scales: [0.125, 0.25, 0.5]   # one optimizer stage each, coarse to fine
+  scales: [0.125, 0.25, 0.5]   # one optimizer stage each, coarse to fine: stage images ~170, 340, 675 px wide
   stage_shrink: 0.25           # each later stage searches a quarter of the bounds about the last result
+  candidates: 1                # >1: each later stage starts from this many distinct best points of the one before
+  pivot: cameras               # rotations turn about the keyframe cameras (cameras) or the surface they see (seen)
   simplify_px: 0               # >0: each stage renders a simplified mesh whose surfaces move by at most this many stage px
   write_overlays: true
   domain: depth                # depth (estimated vs rendered depth, the paper) or colour (grey frames vs Lambertian renders)
