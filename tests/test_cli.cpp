@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
@@ -95,6 +96,39 @@ TEST_CASE("frames of the wrong size and depth of the wrong bit depth are refused
     CHECK(r.exit_code == 1);
     CHECK_THAT(r.output, Contains("depth/0005.png"));
     CHECK_THAT(r.output, Contains("16-bit"));
+    CHECK_FALSE(b.result_left());
+  }
+}
+
+TEST_CASE("a truncated or corrupt PNG frame, mask or depth file is one c3reg error with the byte, nothing from libpng") {
+  // Keyframe 5 is the first of K = 3 in 30 frames. Cut short as an interrupted copy leaves it, or with one flipped
+  // bit in its image data: libpng once printed "libpng error: ..." as the first line, naming no file.
+  struct Case {
+    const char* file;
+    bool truncate;  // else one bit of the last IDAT is flipped
+    const char* what;
+  };
+  for (const Case& c : {Case{"rgb/0005.png", true, "truncated"}, Case{"mask.png", false, "CRC-32"},
+                        Case{"depth/0005.png", true, "truncated"}, Case{"rgb/0005.png", false, "CRC-32"}}) {
+    INFO(c.file << (c.truncate ? " truncated" : " with a flipped bit"));
+    BrokenCopy b;
+    const std::string path = b.seq + "/" + c.file;
+    std::ifstream in(path, std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), {});
+    in.close();
+    REQUIRE(bytes.size() > 200);
+    if (c.truncate)
+      bytes.resize(bytes.size() * 2 / 3);
+    else
+      bytes[bytes.rfind("IEND") - 40] ^= 0x04;  // inside the last IDAT's data, before its CRC
+    c3reg_test::write_file(path, bytes);
+    const auto r = b.run("--set keyframes.K=3");
+    INFO(r.output);
+    CHECK(r.exit_code == 1);
+    CHECK(r.output.rfind("c3reg: error: " + path + ": byte ", 0) == 0);
+    CHECK_THAT(r.output, Contains(c.what));
+    CHECK(std::count(r.output.begin(), r.output.end(), '\n') == 1);
+    CHECK_THAT(r.output, !Contains("libpng"));
     CHECK_FALSE(b.result_left());
   }
 }

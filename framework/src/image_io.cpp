@@ -4,14 +4,41 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <fstream>
+
 #include "c3reg/atomic_file.h"
 #include "c3reg/error.h"
+#include "c3reg/png_structure.h"
 
 namespace c3reg {
 
+namespace {
+
+// The whole file when it starts like a PNG, else nothing (other formats are left to OpenCV's reader as they were).
+std::vector<unsigned char> png_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) fail(path + ": cannot open the image file");
+  unsigned char head[4] = {};
+  in.read(reinterpret_cast<char*>(head), sizeof head);
+  if (!starts_like_png(head, static_cast<std::size_t>(in.gcount()))) return {};
+  in.clear();
+  in.seekg(0, std::ios::end);
+  std::vector<unsigned char> bytes(static_cast<std::size_t>(in.tellg()));
+  in.seekg(0);
+  in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  if (!in) fail(path + ": read error");
+  return bytes;
+}
+
+}  // namespace
+
 cv::Mat read_image(const std::string& path) {
   if (!path_exists(path)) fail(path + ": no such file");
-  cv::Mat image = cv::imread(path, cv::IMREAD_UNCHANGED);
+  // A PNG's structure is ours to check first: libpng would print its own line on stderr for a truncated or
+  // corrupt file (and name no file) before OpenCV returned an empty image.
+  const std::vector<unsigned char> png = png_bytes(path);
+  if (!png.empty()) check_png_structure(path, png.data(), png.size());
+  cv::Mat image = png.empty() ? cv::imread(path, cv::IMREAD_UNCHANGED) : cv::imdecode(png, cv::IMREAD_UNCHANGED);
   if (image.empty()) fail(path + ": not a readable image (expected PNG, TIFF or JPEG)");
   return image;
 }

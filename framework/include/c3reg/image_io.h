@@ -6,7 +6,9 @@
 
 namespace c3reg {
 
-// cv::imread with IMREAD_UNCHANGED; Error naming the file when it is missing or not an image.
+// cv::imread with IMREAD_UNCHANGED; Error naming the file when it is missing or not an image. A PNG's chunk
+// structure is checked first (png_structure.h), so a truncated or corrupt one is one Error naming the file, the byte
+// and the chunk, and libpng never prints its own.
 cv::Mat read_image(const std::string& path);
 // Reads an 8-bit colour frame (grey is expanded) and checks its size against the camera's.
 cv::Mat read_rgb_frame(const std::string& path, int expected_width, int expected_height,
