@@ -33,6 +33,7 @@ struct Run {
   const CeresSettings* settings = nullptr;
   long stencil_size = 0;  // points of one gradient evaluation
   long evaluations = 0;
+  long nonfinite = 0;  // NaN or inf values scored
   double best_value = std::numeric_limits<double>::infinity();
   Eigen::VectorXd best_x;
   double window_sum = 0;  // finite values scored since the last report, for its mean_value
@@ -49,7 +50,10 @@ struct Run {
            std::to_string(points.size()) + " points");
     evaluations += static_cast<long>(points.size());
     for (std::size_t k = 0; k < points.size(); ++k) {
-      if (!std::isfinite(values[k])) continue;  // ranks worst, never becomes the best
+      if (!std::isfinite(values[k])) {  // ranks worst, never becomes the best
+        ++nonfinite;
+        continue;
+      }
       window_sum += values[k];
       ++window_count;
       if (values[k] < best_value) {
@@ -193,8 +197,8 @@ ceres::GradientProblemSolver::Options solver_options(const CeresSettings& s) {
   return o;
 }
 
-StopReason stop_reason(const ceres::GradientProblemSolver::Summary& summary, bool cap_reached) {
-  if (cap_reached) return StopReason::MaxEvaluations;
+StopReason stop_reason(const ceres::GradientProblemSolver::Summary& summary, const Run& run) {
+  if (run.cap_reached) return StopReason::MaxEvaluations;
   switch (summary.termination_type) {
     case ceres::CONVERGENCE:
       // Ceres has one CONVERGENCE for its three tests; its message says which one held.
@@ -208,7 +212,10 @@ StopReason stop_reason(const ceres::GradientProblemSolver::Summary& summary, boo
       // Past the start's gradient, Ceres fails when a line search finds no step that satisfies its conditions:
       // on a rendered loss that is noise, not an error, and the best point is as good as any (nlopt's
       // ROUNDOFF_LIMITED is reported the same way).
-      return summary.iterations.empty() ? StopReason::Failed : StopReason::Stalled;
+      if (!summary.iterations.empty()) return StopReason::Stalled;
+      // At the start, Ceres fails only when our function refused the start's gradient: a NaN or inf among its
+      // points (an exception is rethrown before this).
+      return run.nonfinite > 0 ? StopReason::NonFinite : StopReason::Failed;
     default: return StopReason::Failed;
   }
 }
@@ -270,6 +277,7 @@ OptimizerResult CeresOptimizer::minimize(const BatchObjective& objective, const 
     result.best_x = run.best_x;
     result.best_value = run.best_value;
     result.evaluations = run.evaluations;
+    result.n_nonfinite = run.nonfinite;
     result.stop_reason = StopReason::MaxEvaluations;
     result.message = "max_evaluations = " + std::to_string(settings_.max_evaluations) +
                      " cannot pay for one gradient (" + std::to_string(run.stencil_size) +
@@ -293,7 +301,8 @@ OptimizerResult CeresOptimizer::minimize(const BatchObjective& objective, const 
   result.best_value = run.best_value;
   result.evaluations = run.evaluations;
   result.generations = summary.iterations.empty() ? 0 : summary.iterations.back().iteration;
-  result.stop_reason = stop_reason(summary, run.cap_reached);
+  result.n_nonfinite = run.nonfinite;
+  result.stop_reason = stop_reason(summary, run);
   result.message = settings_.method + "/" + settings_.line_search + ": " +
                    (run.cap_reached ? "max_evaluations = " + std::to_string(settings_.max_evaluations) +
                                           " would be passed by the next batch; Ceres: "

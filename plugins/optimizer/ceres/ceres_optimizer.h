@@ -56,7 +56,8 @@ class CeresOptimizer final : public Optimizer {
   // sigma = the iteration's step length in unit-box units). Stop reasons, with Ceres' message in `message`:
   // gradient tolerance -> Converged, function tolerance -> FunctionTolerance, parameter tolerance ->
   // SigmaTolerance, or Stalled when the step was zero (the line search found no decrease), max_iterations ->
-  // MaxGenerations, the cap -> MaxEvaluations, a line search failing after the start -> Stalled, else Failed.
+  // MaxGenerations, the cap -> MaxEvaluations, a line search failing after the start -> Stalled, a NaN or inf
+  // among the start's gradient points -> NonFinite, else Failed. n_nonfinite counts the NaN and inf values.
   OptimizerResult minimize(const BatchObjective& objective, const Eigen::VectorXd& x0,
                            const std::function<void(const GenerationReport&)>& on_generation) override;
 

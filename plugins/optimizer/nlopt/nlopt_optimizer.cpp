@@ -24,10 +24,11 @@ struct Run {
   const std::function<void(const GenerationReport&)>* on_generation;
   int report_every;
   long evaluations = 0;
+  long nonfinite = 0;  // NaN or inf values: NLopt ranks them as it may, but a run that scored no other has no result
   double best_value = std::numeric_limits<double>::infinity();
-  Eigen::VectorXd best_x;
+  Eigen::VectorXd best_x{};
   double window_sum = 0;
-  std::exception_ptr error;
+  std::exception_ptr error{};
   nlopt_opt opt = nullptr;
 };
 
@@ -38,6 +39,7 @@ double evaluate(unsigned n, const double* x, double* gradient, void* data) {
     const Eigen::VectorXd point = Eigen::Map<const Eigen::VectorXd>(x, n);
     const double value = (*run->objective)({point}).at(0);
     ++run->evaluations;
+    if (!std::isfinite(value)) ++run->nonfinite;
     run->window_sum += value;
     if (value < run->best_value) {
       run->best_value = value;
@@ -111,11 +113,17 @@ OptimizerResult NloptOptimizer::minimize(const BatchObjective& objective, const 
   const std::string detail = nlopt_message ? nlopt_message : "";
   nlopt_destroy(opt);
   if (run.error) std::rethrow_exception(run.error);
+  // NLopt checks its arguments only when it runs: the bounds, x0 and steps are ours, so what it refuses is a setting
+  // (a population below n + 1 for CRS), which is the config's error, not a stop of the search.
+  if (code == NLOPT_INVALID_ARGS)
+    fail("nlopt: " + settings_.algorithm + " refused its settings for " + std::to_string(n) + " dimensions" +
+         (detail.empty() ? "" : ": " + detail));
 
   OptimizerResult result;
   result.best_x = run.best_x;
   result.best_value = run.best_value;
   result.evaluations = run.evaluations;
+  result.n_nonfinite = run.nonfinite;
   result.generations = static_cast<int>(run.evaluations / settings_.report_every);
   switch (code) {
     case NLOPT_MAXEVAL_REACHED: result.stop_reason = StopReason::MaxEvaluations; break;
@@ -126,6 +134,9 @@ OptimizerResult NloptOptimizer::minimize(const BatchObjective& objective, const 
     case NLOPT_ROUNDOFF_LIMITED: result.stop_reason = StopReason::Stalled; break;
     default: result.stop_reason = StopReason::Failed; break;
   }
+  // NLopt stops a run of NaN or inf values on its tolerances or the cap as if it had converged; with no finite
+  // value scored, best_x is the start and nothing was found.
+  if (run.evaluations > 0 && run.nonfinite == run.evaluations) result.stop_reason = StopReason::NonFinite;
   result.message = settings_.algorithm + ": NLopt result " + std::to_string(static_cast<int>(code)) +
                    (detail.empty() ? "" : " (" + detail + ")");
   return result;

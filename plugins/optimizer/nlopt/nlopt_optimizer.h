@@ -30,6 +30,9 @@ class NloptOptimizer final : public Optimizer {
  public:
   // Error when the algorithm is unknown to NLopt or not derivative-free.
   explicit NloptOptimizer(NloptSettings settings);
+  // Stop reasons: NLopt's MAXEVAL -> MaxEvaluations, XTOL -> SigmaTolerance, FTOL -> FunctionTolerance, SUCCESS ->
+  // Converged, ROUNDOFF_LIMITED -> Stalled, any stop after only NaN or inf values -> NonFinite, else Failed. Error
+  // when NLopt refuses the settings (INVALID_ARGS) or the objective throws (rethrown).
   OptimizerResult minimize(const BatchObjective& objective, const Eigen::VectorXd& x0,
                            const std::function<void(const GenerationReport&)>& on_generation) override;
 
