@@ -108,6 +108,41 @@ TEST_CASE("a small registration recovers the hidden ground truth and writes a co
     }
 }
 
+TEST_CASE("the colour domain registers a matte sequence from its frames' edges, closer than it started",
+          "[end-to-end][colour]") {
+  // The paper's baseline: edges of the grey frames against a Lambertian render lit from the camera. On the matte
+  // fixture (no highlights, which that render lacks) it comes within about 2 degrees and 2 mm of the truth from
+  // 5.4 degrees and 7.7 mm off; on the small sequence, with highlights, it does not (see the measurement below).
+  const std::string seq = c3reg_test::matte_sequence_dir();
+  REQUIRE(std::filesystem::exists(seq + "/config.yaml"));
+  c3reg_test::TempDir out("colour");
+  // Two stages of 12 x 25 at 1/4 and 1/2 of the fixture's 338x270, one recentring, no quality report: 13 s on the
+  // loaded 2-core VM.
+  auto reg = c3reg_test::run_c3reg("register " + seq + "/config.yaml --quiet --out " + out / "result" +
+                                   " --set registration.domain=colour --set keyframes.K=3 --set optimizer=cmaes"
+                                   " --set optimizer.population=12 --set optimizer.max_generations=25"
+                                   " --set 'registration.scales=[0.25,0.5]' --set registration.face_recentres=1"
+                                   " --set quality.uncertainty=false --set quality.frame_scores=false"
+                                   " --set registration.write_overlays=false");
+  INFO(reg.output);
+  REQUIRE(reg.exit_code == 0);
+  CHECK_THAT(reg.output, Contains("colour domain"));
+  const YAML::Node result = YAML::LoadFile(out / "result/result.yaml");
+  REQUIRE(result["domain"]);
+  CHECK(result["domain"].as<std::string>() == "colour");
+  CHECK(result["config"]["registration"]["domain"].as<std::string>() == "colour");
+  REQUIRE(result["stages"].size() == 2);
+  // Both losses are the finest stage's.
+  CHECK(result["loss_final"].as<double>() <= result["loss_initial"].as<double>());
+  const Errors e = evaluated(out / "result/result.yaml", seq + "/gt.yaml");
+  CHECK(e.r0_deg > 5);
+  CHECK(e.t0_mm > 7);
+  // Measured (the 2-core VM, this build): 1.89 deg and 2.21 mm. Bounded 30 % above, which a run that only halved
+  // the start's error (2.7 deg, 3.8 mm) fails.
+  CHECK(e.r1_deg < 2.5);
+  CHECK(e.t1_mm < 2.9);
+}
+
 TEST_CASE("the same config and seed register to the same transform, to every digit", "[end-to-end]") {
   // One cheap stage (3 s each on the loaded VM), twice: a registration must not depend on thread timing or leftover
   // state.

@@ -22,12 +22,19 @@ inline std::string fixture_phantom_path() {
   return root + "/phantom.obj";
 }
 
-inline std::string small_sequence_dir() {
-  const std::string seq = std::string(C3REG_BINARY_DIR) + "/test_data/small_sequence";
+// The sequence made with `extra` synth options in test_data/NAME (c3reg synth writes it staged, then renames it).
+inline std::string fixture_sequence_dir(const std::string& name, const std::string& extra = "") {
+  const std::string seq = std::string(C3REG_BINARY_DIR) + "/test_data/" + name;
   if (std::filesystem::exists(seq + "/gt.yaml")) return seq;
   run_c3reg("synth sequence --mesh " + fixture_phantom_path() +
-            " --trajectory moderate --frames 30 --scale 0.25 --seed 7 --out " + seq);
+            " --trajectory moderate --frames 30 --scale 0.25 --seed 7" + extra + " --out " + seq);
   return seq;
 }
+
+inline std::string small_sequence_dir() { return fixture_sequence_dir("small_sequence"); }
+
+// The small sequence without the mucosa's highlights: the colour domain's Lambertian render has none, and their
+// rims are the frames' strongest edges, so on the small sequence the truth scores little better than the start.
+inline std::string matte_sequence_dir() { return fixture_sequence_dir("matte_sequence", " --specular 0"); }
 
 }  // namespace c3reg_test

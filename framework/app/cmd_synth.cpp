@@ -53,6 +53,7 @@ void add_synth_commands(CLI::App& app, Action* action) {
   sequence->add_option("--out", sa->out_dir, "Output folder")->required();
   sequence->add_option("--seed", *seed, "Seed")->capture_default_str();
   sequence->add_option("--texture", sa->texture, "Appearance (mucosa_a, mucosa_b, mucosa_c; heldout is kept for the paper set)")->capture_default_str();
+  sequence->add_option("--specular", sa->specular_strength, "Height of the mucosa's highlights (0 = matte)")->capture_default_str()->check(CLI::Range(0.0, 10.0));
   sequence->add_option("--fps", sa->frame_rate_hz, "Video frame rate (Hz)")->capture_default_str()->check(CLI::Range(1.0, 1000.0));
   sequence->add_option("--time-offset", sa->time_offset_s, "Shift of the pose log against the video (s)")->capture_default_str();
   sequence->add_option("--scale", sa->image_scale, "Image scale (1 = 1350x1080)")->capture_default_str()->check(CLI::Range(0.05, 1.0));

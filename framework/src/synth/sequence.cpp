@@ -83,7 +83,7 @@ cv::Mat scope_mask(int w, int h) {
 struct Appearance {
   std::string texture;
   double light_falloff_mm = 25;  // distance at which the scope's light has dropped to half
-  double specular_strength = 0.6, shininess = 40;
+  double specular_strength = 0.6, shininess = 40;  // the strength is SequenceSynthSettings'
 };
 
 // Colour of one pixel: solid texture times the light at the camera (inverse-square-like falloff) with a
@@ -225,6 +225,7 @@ void synthesize_sequence(const SequenceSynthSettings& s, const Registry& registr
   make_dirs(join_path(dir, "depth"));
   Appearance appearance;
   appearance.texture = s.texture;
+  appearance.specular_strength = s.specular_strength;
   RenderResult r;
   Eigen::Vector3d seen_sum_model_mm = Eigen::Vector3d::Zero();
   double seen_count = 0;
@@ -333,7 +334,8 @@ void synthesize_sequence(const SequenceSynthSettings& s, const Registry& registr
   header << "# Synthetic sequence made by c3reg " << C3REG_VERSION << " (" << C3REG_GIT_COMMIT << "): seed " << s.seed
          << ", trajectory " << (s.trajectory == TrajectoryType::Simple ? "simple" : s.trajectory == TrajectoryType::Moderate ? "moderate" : "complex")
          << (s.stop_go_period_s > 0 ? " (stop-and-go, period " + number_text(s.stop_go_period_s) + " s)" : "")
-         << ", texture " << s.texture << ".\n# The ground truth is in gt.yaml, which registration never reads.\n";
+         << ", texture " << s.texture << ", specular " << number_text(s.specular_strength)
+         << ".\n# The ground truth is in gt.yaml, which registration never reads.\n";
   AtomicFile config_file(join_path(dir, "config.yaml"));
   config_file.write(header.str() + yaml_text(config));
   config_file.commit();

@@ -23,6 +23,9 @@ struct SequenceSynthSettings {
   // Appearance. "heldout" is kept for the paper experiments (configs/paper/, `c3reg synth set`), as the paper
   // holds one appearance out of everything else.
   std::string texture = "mucosa_a";
+  // Height of the Blinn-Phong highlight where the wet mucosa faces the scope's light; 0 = matte, as the colour
+  // domain's Lambertian render models it (the highlights' rims are edges that render never has).
+  double specular_strength = 0.6;
   double frame_rate_hz = 30, pose_rate_hz = 63;
   double time_offset_s = 0;    // shift of the pose log against the video (what `c3reg sync` must find)
   double image_scale = 1;      // 1 = the Olympus CF-HQ190L's 1350x1080
