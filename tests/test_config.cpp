@@ -140,3 +140,81 @@ TEST_CASE("plugin_paths that are not a list of folders name the config's line") 
                Contains("run.yaml:1") && Contains("plugin_paths"));
   }
 }
+
+namespace {
+
+// A value of the spec's type that its range refuses (a typed value where one exists, as `threads: -1` is), or one
+// of another type; "" for a free string.
+std::string refused_value(const ParamSpec& spec) {
+  switch (spec.type) {
+    case c3reg::ParamType::Int:
+      return spec.min > -1e15 ? std::to_string(static_cast<long>(spec.min) - 1) : "many";
+    case c3reg::ParamType::Double: return spec.min > -1e299 ? c3reg::number_text(spec.min - 1 - std::abs(spec.min), 17) : "many";
+    case c3reg::ParamType::Bool: return "maybe";
+    case c3reg::ParamType::Choice: return "no_such_choice";
+    case c3reg::ParamType::DoubleList: return "[1, x]";
+    case c3reg::ParamType::String: return spec.name == "rgb_pattern" ? "\"%s.png\"" : "";
+  }
+  return "";
+}
+
+// The error of a config file whose line `line` (1-based) sets `key` of `section` to `value` and is otherwise valid.
+std::string file_error(const std::string& section, const std::string& plugin, const std::string& key,
+                       const std::string& value, int* line) {
+  std::string yaml = "# every other setting is a default\nseed: 3\n";
+  int at = 3;
+  if (section != "sequence") {
+    yaml += "sequence:\n  mesh: m.obj\n";
+    at += 2;
+  }
+  if (section.empty()) {
+    yaml += key + ": " + value + "\n";
+  } else {
+    yaml += section + ":\n";
+    ++at;
+    if (!plugin.empty()) {
+      yaml += "  plugin: " + plugin + "\n";
+      ++at;
+    }
+    if (section == "sequence" && key != "mesh") {
+      yaml += "  mesh: m.obj\n";
+      ++at;
+    }
+    yaml += "  " + key + ": " + value + "\n";
+  }
+  *line = at;
+  return c3reg_test::error_of([&] {
+    c3reg::resolve_run_config(Config::from_string(yaml, "seq.yaml", "."), c3reg_test::test_registry());
+  });
+}
+
+}  // namespace
+
+TEST_CASE("every key of a config file, set to a value it refuses, is blamed on its own line and by its name",
+          "[config][bad_input]") {
+  // `--set threads=-1` was once blamed on line 1 of the config file; the file's own keys must name their line.
+  struct Key {
+    std::string section, plugin;
+    ParamSpec spec;
+  };
+  std::vector<Key> keys = {{"", "", ParamSpec::Int("seed", 1, 0, 2147483647, "")},
+                           {"", "", ParamSpec::Int("threads", 0, 0, 1024, "")}};
+  for (const auto& section : c3reg::framework_sections())
+    for (const auto& spec : section.params) keys.push_back({section.name, "", spec});
+  for (c3reg::ComponentKind kind : {c3reg::ComponentKind::Camera, c3reg::ComponentKind::Renderer,
+                                    c3reg::ComponentKind::DepthEstimator, c3reg::ComponentKind::Loss,
+                                    c3reg::ComponentKind::Optimizer})
+    for (const c3reg::ComponentInfo* info : c3reg_test::test_registry().list(kind))
+      for (const auto& spec : info->params) keys.push_back({c3reg::kind_name(kind), info->name, spec});
+  int checked = 0;
+  for (const Key& k : keys) {
+    const std::string value = refused_value(k.spec);
+    if (value.empty()) continue;
+    int line = 0;
+    const std::string e = file_error(k.section, k.plugin, k.spec.name, value, &line);
+    INFO((k.section.empty() ? "" : k.section + ".") << k.spec.name << " = " << value << " (" << k.plugin << ")");
+    CHECK_THAT(e, Contains("seq.yaml:" + std::to_string(line) + ": ") && Contains(k.spec.name));
+    ++checked;
+  }
+  CHECK(checked > 100);
+}
