@@ -109,7 +109,14 @@ TEST_CASE("sweep: overrides are checked against the components before any run, n
   CHECK_THAT(check("axes:\n  keyframes.KK: [1, 2]\n"), Catch::Contains("axis 'keyframes.KK'") && Catch::Contains("did you mean 'K'"));
   CHECK_THAT(check("axes:\n  loss.tau: [1, 2]\n"), Catch::Contains("axis 'loss.tau'") && Catch::Contains("unknown key 'tau'"));
   CHECK_THAT(check("set: {optimizer: {plugin: nlopt, algorithm: LN_BOBYQ}}\n"),
-             Catch::Contains("set:") && Catch::Contains("LN_BOBYQA"));
+             Catch::Contains("c.yaml:3: 'optimizer.algorithm'") && Catch::Contains("LN_BOBYQA"));
+  // A value of set: or of an axis is blamed on its own line of the sweep file, not on a --set nobody typed.
+  for (const std::string& text : {std::string("set:\n  loss: edge_product\n  threads: -1\n"),
+                                  std::string("axes:\n  keyframes.K: [2,\n    -3]\n")}) {
+    INFO(text);
+    const std::string e = check(text);
+    CHECK_THAT(e, Catch::Contains(dir / "c.yaml:5: '") && !Catch::Contains("--set"));
+  }
   // Each value is fine alone; the combination is not.
   CHECK_THAT(check("axes:\n  loss: [depth_l1]\n  registration.domain: [depth, colour]\n"),
              Catch::Contains("cell 'depth_l1, colour'") && Catch::Contains("choose an edge loss"));

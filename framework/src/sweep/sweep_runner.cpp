@@ -55,10 +55,23 @@ std::string self_program() {
   return "/proc/self/exe";
 }
 
-Config override_config(const SweepSpec& spec, const std::vector<std::string>& overrides) {
+// One override of a sweep and where in the sweep file it was written.
+struct SweepOverride {
+  std::string key, value, where;
+};
+
+// The overrides as one config whose messages name the sweep file's line of each key, not a --set nobody typed.
+Config override_config(const SweepSpec& spec, const std::vector<SweepOverride>& overrides) {
   Config config = Config::from_string("{}", spec.path);
-  for (const auto& o : overrides) config.apply_override(o);
+  for (const auto& o : overrides) {
+    config.apply_override(o.key + "=" + o.value);
+    config.set_origin(o.key, o.where);
+  }
   return config;
+}
+
+void add_overrides(const AxisValue& value, std::vector<SweepOverride>* out) {
+  for (const auto& [k, v] : value.overrides) out->push_back({k, v, value.where});
 }
 
 std::string last_error_line(const std::string& log_path) {
@@ -105,28 +118,26 @@ YAML::Node run_yaml(const SweepRun& run) {
 }  // namespace
 
 void check_sweep_overrides(const SweepSpec& spec, const Registry& registry) {
-  std::vector<std::string> base;
-  for (const auto& [k, v] : spec.overrides) base.push_back(k + "=" + v);
-  try {
-    resolve_run_config(override_config(spec, base), registry);
-  } catch (const Error& e) {
-    fail(spec.path + ": set: " + e.what());
+  std::vector<SweepOverride> base;
+  for (const auto& [k, v] : spec.overrides) {
+    const auto where = spec.override_where.find(k);
+    base.push_back({k, v, where == spec.override_where.end() ? spec.path + ": set: " + k : where->second});
   }
+  resolve_run_config(override_config(spec, base), registry);  // its Error names the line of the key at fault
   // Each value alone first, so an error names the axis and value at fault rather than a whole cell.
   for (const auto& axis : spec.axes)
     for (const auto& value : axis.values) {
-      std::vector<std::string> overrides = base;
-      for (const auto& [k, v] : value.overrides) overrides.push_back(k + "=" + v);
+      std::vector<SweepOverride> overrides = base;
+      add_overrides(value, &overrides);
       try {
         resolve_run_config(override_config(spec, overrides), registry);
       } catch (const Error& e) {
-        fail(axis.where + ": axis '" + axis.name + "', value '" + value.label + "': " + e.what());
+        fail(std::string(e.what()) + " (axis '" + axis.name + "', value '" + value.label + "')");
       }
     }
   for (const auto& cell : sweep_cells(spec)) {
-    std::vector<std::string> overrides = base;
-    for (std::size_t a = 0; a < cell.size(); ++a)
-      for (const auto& [k, v] : spec.axes[a].values[cell[a]].overrides) overrides.push_back(k + "=" + v);
+    std::vector<SweepOverride> overrides = base;
+    for (std::size_t a = 0; a < cell.size(); ++a) add_overrides(spec.axes[a].values[cell[a]], &overrides);
     try {
       resolve_run_config(override_config(spec, overrides), registry);
     } catch (const Error& e) {

@@ -118,6 +118,7 @@ SweepAxis parse_axis(const std::string& path, const std::string& name, const YAM
   const bool synth_axis = name.rfind("synth.", 0) == 0;
   for (const YAML::Node& v : axis_values(path, name, node)) {
     AxisValue value;
+    value.where = v.Mark().line >= 0 ? line_of(path, v) : axis.where;  // a range's values were made here
     if (v.IsMap() && v["set"]) {
       check_keys(path, v, {"label", "set"}, "a labelled value of axis '" + name + "'");
       if (!v["label"]) fail(line_of(path, v) + ": axis '" + name + "': a value with 'set:' needs a 'label:'");
@@ -192,7 +193,10 @@ SweepSpec load_sweep_spec(const std::string& path, bool quick) {
 
   if (root["set"]) {
     if (!root["set"].IsMap()) fail(line_of(path, root["set"]) + ": 'set' must map config keys to values");
-    for (const auto& kv : root["set"]) spec.overrides.emplace_back(kv.first.Scalar(), yaml_value_text(kv.second));
+    for (const auto& kv : root["set"]) {
+      spec.overrides.emplace_back(kv.first.Scalar(), yaml_value_text(kv.second));
+      spec.override_where[kv.first.Scalar()] = line_of(path, kv.second);
+    }
   }
   if (root["axes"]) {
     if (!root["axes"].IsMap()) fail(line_of(path, root["axes"]) + ": 'axes' must map names to lists of values");

@@ -17,6 +17,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -28,6 +29,7 @@ struct AxisValue {
   std::string label;                                          // in folder names, runs.csv and plots
   std::vector<std::pair<std::string, std::string>> overrides;  // config key -> YAML text of the value
   std::vector<std::pair<std::string, std::string>> synth;      // synthetic-set field -> value
+  std::string where;  // FILE:LINE of the value (of the axis, for a range A..B), for messages
 };
 
 struct SweepAxis {
@@ -57,6 +59,7 @@ struct SweepSpec {
   bool synthetic = false;
   synth::SynthSetSettings synth;
   std::vector<std::pair<std::string, std::string>> overrides;  // `set:` for every run
+  std::map<std::string, std::string> override_where;           // `set:` key -> FILE:LINE of its value
   std::vector<SweepAxis> axes;
   std::vector<long> seeds;
   std::vector<SweepPlot> plots;
