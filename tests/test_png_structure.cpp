@@ -96,17 +96,18 @@ TEST_CASE("png: every PNG libpng writes is accepted to its last byte; every cut 
 
 TEST_CASE("png: a chunk out of order, a bad IHDR or an unknown critical chunk is refused at its byte",
           "[png][bad_input]") {
-  const Bytes idat = chunk("IDAT", {0x78, 0x9c, 0x63, 0x00, 0x00, 0x00, 0x01, 0x00, 0x01});
+  // 1x1 8-bit grey: a filter byte and one pixel, zlib-compressed.
+  const Bytes idat = chunk("IDAT", {0x78, 0x9c, 0x63, 0x60, 0x00, 0x00, 0x00, 0x02, 0x00, 0x01});
   const Bytes iend = chunk("IEND", {});
   const Bytes header = ihdr(1, 1, 8, 0);
   CHECK(refusal(file_of({header, idat, iend})).empty());
   CHECK(refusal(file_of({header, chunk("tEXt", {'a', 0, 'b'}), idat, idat, iend})).empty());
   CHECK_THAT(refusal(file_of({idat, iend})), Contains("byte 8:") && Contains("the first chunk is 'IDAT', expected IHDR"));
-  CHECK_THAT(refusal(file_of({header, idat})), Contains("byte 54:") && Contains("without an IEND chunk (truncated)"));
+  CHECK_THAT(refusal(file_of({header, idat})), Contains("byte 55:") && Contains("without an IEND chunk (truncated)"));
   CHECK_THAT(refusal(file_of({header, iend})), Contains("byte 33:") && Contains("before any IDAT"));
   CHECK_THAT(refusal(file_of({header, header, idat, iend})), Contains("byte 33:") && Contains("a second IHDR"));
   CHECK_THAT(refusal(file_of({header, idat, chunk("tEXt", {'a', 0, 'b'}), idat, iend})),
-             Contains("byte 69:") && Contains("must be consecutive"));
+             Contains("byte 70:") && Contains("must be consecutive"));
   CHECK_THAT(refusal(file_of({header, chunk("QQQQ", {}), idat, iend})),
              Contains("byte 33:") && Contains("'QQQQ' is critical but not one PNG defines"));
   CHECK_THAT(refusal(file_of({header, chunk("a1cd", {}), idat, iend})), Contains("not four letters"));

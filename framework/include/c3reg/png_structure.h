@@ -2,6 +2,9 @@
 // printing its own line on stderr ("libpng error: Read Error") before OpenCV answers with an empty image, so the
 // first thing a user would read is not ours and names no file. A cut-short copy or a flipped bit is caught here
 // instead, by the chunk lengths and every chunk's CRC-32, with the file, the byte offset and the chunk.
+// Not checked: a zlib stream that does not inflate inside chunks whose CRCs hold (made so, not damaged on the way);
+// libpng still prints "IDAT: incorrect header check" for it. Inflating the data here measured 73-82 % of the time of
+// a whole decode of the test frames, where this walk costs 2 %.
 #pragma once
 
 #include <cstddef>
