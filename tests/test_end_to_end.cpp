@@ -115,6 +115,16 @@ TEST_CASE("the colour domain registers a matte sequence from its frames' edges, 
   // 5.4 degrees and 7.7 mm off; on the small sequence, with highlights, it does not (see the measurement below).
   const std::string seq = c3reg_test::matte_sequence_dir();
   REQUIRE(std::filesystem::exists(seq + "/config.yaml"));
+  {
+    // The same scene and noise as the small sequence, less the highlights: never brighter, much darker where they were.
+    const cv::Mat matte = cv::imread(seq + "/rgb/0005.png"), glossy = cv::imread(c3reg_test::small_sequence_dir() + "/rgb/0005.png");
+    REQUIRE(matte.size() == glossy.size());
+    cv::Mat brighter, darker;
+    cv::compare(matte, glossy + cv::Scalar::all(1), brighter, cv::CMP_GT);
+    cv::compare(matte + cv::Scalar::all(40), glossy, darker, cv::CMP_LT);
+    CHECK(cv::countNonZero(brighter.reshape(1)) == 0);
+    CHECK(cv::countNonZero(darker.reshape(1)) > 100);
+  }
   c3reg_test::TempDir out("colour");
   // Two stages of 12 x 25 at 1/4 and 1/2 of the fixture's 338x270, one recentring, no quality report: 13 s on the
   // loaded 2-core VM.
