@@ -102,7 +102,8 @@ TEST_CASE("png: a chunk out of order, a bad IHDR or an unknown critical chunk is
   const Bytes header = ihdr(1, 1, 8, 0);
   CHECK(refusal(file_of({header, idat, iend})).empty());
   CHECK(refusal(file_of({header, chunk("tEXt", {'a', 0, 'b'}), idat, idat, iend})).empty());
-  CHECK_THAT(refusal(file_of({idat, iend})), Contains("byte 8:") && Contains("the first chunk is 'IDAT', expected IHDR"));
+  CHECK_THAT(refusal(file_of({idat, iend})),
+             Contains("byte 8:") && Contains("the first chunk is 'IDAT', expected IHDR"));
   CHECK_THAT(refusal(file_of({header, idat})), Contains("byte 55:") && Contains("without an IEND chunk (truncated)"));
   CHECK_THAT(refusal(file_of({header, iend})), Contains("byte 33:") && Contains("before any IDAT"));
   CHECK_THAT(refusal(file_of({header, header, idat, iend})), Contains("byte 33:") && Contains("a second IHDR"));

@@ -74,16 +74,17 @@ void check_outcomes(const std::vector<Outcome>& outcomes) {
 
 TEST_CASE("stop reasons: each of NLopt's outcomes maps to its own, through the plugin", "[nlopt][optimizer]") {
   check_outcomes({
-      {"the cap (NLOPT_MAXEVAL_REACHED)", "nlopt", "{algorithm: LN_NELDERMEAD, max_evaluations: 50, xtol_rel: 0, ftol_rel: 0}",
-       bowl, c3reg::StopReason::MaxEvaluations},
+      {"the cap (NLOPT_MAXEVAL_REACHED)", "nlopt",
+       "{algorithm: LN_NELDERMEAD, max_evaluations: 50, xtol_rel: 0, ftol_rel: 0}", bowl,
+       c3reg::StopReason::MaxEvaluations},
       {"xtol_rel (NLOPT_XTOL_REACHED)", "nlopt", "{xtol_rel: 1e-4, ftol_rel: 0, max_evaluations: 100000}", bowl,
        c3reg::StopReason::SigmaTolerance},
       {"ftol_rel (NLOPT_FTOL_REACHED)", "nlopt", "{xtol_rel: 0, ftol_rel: 1e-6, max_evaluations: 100000}", bowl,
        c3reg::StopReason::FunctionTolerance},
       {"NEWUOA's own convergence (NLOPT_SUCCESS)", "nlopt", "{algorithm: LN_NEWUOA_BOUND}", bowl,
        c3reg::StopReason::Converged},
-      {"no tolerance, a staircase (NLOPT_ROUNDOFF_LIMITED)", "nlopt", "{xtol_rel: 0, ftol_rel: 0, max_evaluations: 100000}",
-       staircase, c3reg::StopReason::Stalled},
+      {"no tolerance, a staircase (NLOPT_ROUNDOFF_LIMITED)", "nlopt",
+       "{xtol_rel: 0, ftol_rel: 0, max_evaluations: 100000}", staircase, c3reg::StopReason::Stalled},
       // NLopt ends a run of NaN on xtol (BOBYQA, COBYLA) or on the cap (SBPLX, CRS2) as if it had found something.
       {"NaN everywhere, BOBYQA", "nlopt", "{}", nan_everywhere, c3reg::StopReason::NonFinite},
       {"NaN everywhere, SBPLX", "nlopt", "{algorithm: LN_SBPLX, max_evaluations: 300}", nan_everywhere,
@@ -101,8 +102,8 @@ TEST_CASE("stop reasons: each of Ceres' outcomes maps to its own, through the pl
        c3reg::StopReason::MaxEvaluations},
       {"a cap below one gradient: the start alone", "ceres", "{max_evaluations: 5}", bowl,
        c3reg::StopReason::MaxEvaluations},
-      {"max_iterations (NO_CONVERGENCE)", "ceres", ("{max_iterations: 2, max_evaluations: 100000, " + none + "}"),
-       bowl, c3reg::StopReason::MaxGenerations},
+      {"max_iterations (NO_CONVERGENCE)", "ceres", ("{max_iterations: 2, max_evaluations: 100000, " + none + "}"), bowl,
+       c3reg::StopReason::MaxGenerations},
       {"gradient tolerance", "ceres",
        "{function_tolerance: 0, gradient_tolerance: 1e-2, parameter_tolerance: 0, max_evaluations: 100000}", bowl,
        c3reg::StopReason::Converged},
@@ -128,11 +129,12 @@ TEST_CASE("stop reasons: a setting NLopt refuses is an Error naming it; an objec
           "[nlopt][ceres][optimizer][bad_input]") {
   // CRS2 needs a population of at least n + 1: NLopt says so only when it runs (NLOPT_INVALID_ARGS), once reported
   // as a "failed" stage that had scored nothing.
-  CHECK_THROWS_WITH(made("nlopt", "{algorithm: GN_CRS2_LM, population: 2}")
-                        ->minimize([](const std::vector<Eigen::VectorXd>& xs) { return std::vector<double>(xs.size(), 1.0); },
-                                   Eigen::VectorXd::Zero(6), {}),
-                    Contains("nlopt: GN_CRS2_LM refused its settings for 6 dimensions") &&
-                        Contains("population 2 should be >= dimension + 1 = 7"));
+  CHECK_THROWS_WITH(
+      made("nlopt", "{algorithm: GN_CRS2_LM, population: 2}")
+          ->minimize([](const std::vector<Eigen::VectorXd>& xs) { return std::vector<double>(xs.size(), 1.0); },
+                     Eigen::VectorXd::Zero(6), {}),
+      Contains("nlopt: GN_CRS2_LM refused its settings for 6 dimensions") &&
+          Contains("population 2 should be >= dimension + 1 = 7"));
   // NLOPT_FORCED_STOP and Ceres' abort: the objective's own Error, not a stop reason.
   const c3reg::BatchObjective failing = [](const std::vector<Eigen::VectorXd>&) -> std::vector<double> {
     c3reg::fail("render: out of memory");

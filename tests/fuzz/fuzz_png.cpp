@@ -19,8 +19,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, std::size_t size) {
       } catch (const c3reg::Error&) {
         refused = true;
       }
-      c3reg_fuzz::check(refused, "a PNG cut to " + std::to_string(cut) + " of its " + std::to_string(end) +
-                                     " bytes was accepted");
+      c3reg_fuzz::check(
+          refused, "a PNG cut to " + std::to_string(cut) + " of its " + std::to_string(end) + " bytes was accepted");
     }
   });
   return 0;
