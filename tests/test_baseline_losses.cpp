@@ -45,7 +45,7 @@ TEST_CASE("depth L1 and L2: an offset, and missed pixels read as the no-hit dept
   CHECK(l1.cost(target40, target40) == 0.0);
 }
 
-TEST_CASE("depth NCC and GC: blind to the target's scale and offset; GC of a ramp is one half", "[losses]") {
+TEST_CASE("depth NCC and GC: blind to the target's scale and offset, GC of a ramp is one half", "[losses]") {
   const cv::Mat valid = all_valid(120, 90);
   const cv::Mat disc = c3reg_test::disc_depth(120, 90, 60, 45, 25, 25, 45);
   cv::Mat scaled;

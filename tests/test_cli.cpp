@@ -133,7 +133,7 @@ TEST_CASE("a truncated or corrupt PNG frame, mask or depth file is one c3reg err
   }
 }
 
-TEST_CASE("a malformed mesh is refused with its line; an unknown key with its suggestion") {
+TEST_CASE("a malformed mesh is refused with its line, an unknown key with its suggestion") {
   BrokenCopy b;
   c3reg_test::write_file(b.dir / "bad.obj", "v 0 0 0\nv 1 0 0\nf 1 2 3\n");
   auto r = b.run("--set sequence.mesh=" + b.dir / "bad.obj");

@@ -116,7 +116,7 @@ TEST_CASE("conformance: a camera whose projection does not invert its rays fails
   CHECK_THAT(problems[0], Contains("misses p by up to 0.1 px"));
 }
 
-TEST_CASE("conformance: an optimizer that does not optimize fails; CMA-ES passes", "[conformance]") {
+TEST_CASE("conformance: an optimizer that does not optimize fails, CMA-ES passes", "[conformance]") {
   LazyOptimizer lazy;
   CHECK(any_contains(c3reg::conformance::check_optimizer(lazy), "lowers a shifted quadratic only"));
   c3reg::Registry registry;

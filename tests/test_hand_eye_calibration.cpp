@@ -86,7 +86,7 @@ TEST_CASE("hand-eye: noisy pairs give X within the noise, and the refinement fit
   }
 }
 
-TEST_CASE("hand-eye: pairs files round-trip; bad lines are refused with FILE:LINE", "[handeye]") {
+TEST_CASE("hand-eye: pairs files round-trip, bad lines are refused with FILE:LINE", "[handeye]") {
   TempDir dir("handeye_parse");
   const c3reg::HandEyeSynth s = synth(4, 5, 0, 0);
   const std::string good = dir / "pairs.txt";

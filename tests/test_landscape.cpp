@@ -66,7 +66,7 @@ TEST_CASE("landscape: the 2-D slice has its minimum at the truth", "[landscape]"
   CHECK(s.loss[0] > s.loss[ib * 21 + ia]);
 }
 
-TEST_CASE("landscape: the slices' CSV reads back as written; a malformed one is refused with its line", "[landscape]") {
+TEST_CASE("landscape: the slices' CSV reads back as written, a malformed one is refused with its line", "[landscape]") {
   Scene scene;
   const c3reg::EdgeObjective objective = scene.objective(scene.T_world_model);
   la::StageLandscapeOptions options;
@@ -106,7 +106,7 @@ TEST_CASE("landscape: heat map refuses a grid of the wrong size", "[landscape]")
   CHECK(img.type() == CV_8UC3);
 }
 
-TEST_CASE("c3reg landscape: files whose minima match landscape.yaml; bad arguments refused, nothing left behind",
+TEST_CASE("c3reg landscape: files whose minima match landscape.yaml, bad arguments refused, nothing left behind",
           "[landscape][cli]") {
   const std::string seq = c3reg_test::small_sequence_dir();
   c3reg_test::TempDir dir("landscape-cli");

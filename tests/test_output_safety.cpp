@@ -226,7 +226,7 @@ TEST_CASE("output files: never an input, never a folder, replaced only with --ov
   CHECK_THAT(r.output, Contains("folder: is a folder"));
 }
 
-TEST_CASE("a killed registration's staging folder is removed by the next run; SIGINT says what it removed",
+TEST_CASE("a killed registration's staging folder is removed by the next run, SIGINT says what it removed",
           "[output_safety][cli]") {
   const std::string seq = c3reg_test::small_sequence_dir();
   c3reg_test::TempDir dir("killed");

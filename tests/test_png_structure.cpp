@@ -61,7 +61,7 @@ Bytes file_of(const std::vector<Bytes>& chunks) {
 
 }  // namespace
 
-TEST_CASE("png: every PNG libpng writes is accepted to its last byte; every cut and flipped bit is refused",
+TEST_CASE("png: every PNG libpng writes is accepted to its last byte, every cut and flipped bit is refused",
           "[png][bad_input]") {
   cv::Mat grey(5, 7, CV_8UC1), depth(4, 6, CV_16UC1), colour(3, 4, CV_8UC3), rgba(3, 3, CV_8UC4);
   cv::randu(grey, 0, 256);

@@ -234,7 +234,7 @@ TEST_CASE("synth: the start is perturbed about the centre of the seen region, re
   for (int i = 0; i < 6; ++i) CHECK(std::abs(in_pivot[i]) == Approx(std::abs(p[i])).margin(1e-9));
 }
 
-TEST_CASE("register: result.yaml carries a verdict, an uncertainty and per-frame scores; evaluate checks them",
+TEST_CASE("register: result.yaml carries a verdict, an uncertainty and per-frame scores, evaluate checks them",
           "[quality][end-to-end]") {
   const std::string seq = c3reg_test::small_sequence_dir();
   c3reg_test::TempDir out("quality");

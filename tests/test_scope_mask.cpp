@@ -96,7 +96,7 @@ TEST_CASE("scope mask: the known rounded octagon, its dark lumen kept, border no
   CHECK(iou(mask2, region) > 0.95);
 }
 
-TEST_CASE("scope mask: frames spread over the video; the maximum alone would take a bright speck", "[mask]") {
+TEST_CASE("scope mask: frames spread over the video, the maximum alone would take a bright speck", "[mask]") {
   CHECK(c3reg::spread_frame_indices(100, 5) == std::vector<int>{0, 25, 50, 74, 99});
   CHECK(c3reg::spread_frame_indices(3, 50) == std::vector<int>{0, 1, 2});
   CHECK(c3reg::spread_frame_indices(7, 1) == std::vector<int>{0});

@@ -125,7 +125,7 @@ TEST_CASE("stop reasons: each of Ceres' outcomes maps to its own, through the pl
   });
 }
 
-TEST_CASE("stop reasons: a setting NLopt refuses is an Error naming it; an objective's Error comes through",
+TEST_CASE("stop reasons: a setting NLopt refuses is an Error naming it, an objective's Error comes through",
           "[nlopt][ceres][optimizer][bad_input]") {
   // CRS2 needs a population of at least n + 1: NLopt says so only when it runs (NLOPT_INVALID_ARGS), once reported
   // as a "failed" stage that had scored nothing.

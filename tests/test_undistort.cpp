@@ -113,7 +113,7 @@ TEST_CASE("undistort: the remap table sends a 3D point's pinhole pixel to its om
   CHECK(worst_px < 0.01);
 }
 
-TEST_CASE("undistort: an image of rays resamples to the pinhole pixels' rays; outside the mask is black", "[undistort]") {
+TEST_CASE("undistort: an image of rays resamples to the pinhole pixels' rays, outside the mask is black", "[undistort]") {
   const auto omni = small_olympus();
   const PinholeIntrinsics pinhole = PinholeIntrinsics::from_horizontal_fov(140, 161, 129);
   // A mask that cuts the image's left quarter.
