@@ -112,12 +112,13 @@ TEST_CASE("the colour domain registers a matte sequence from its frames' edges, 
           "[end-to-end][colour]") {
   // The paper's baseline: edges of the grey frames against a Lambertian render lit from the camera. On the matte
   // fixture (no highlights, which that render lacks) it comes within about 2 degrees and 2 mm of the truth from
-  // 5.4 degrees and 7.7 mm off; on the small sequence, with highlights, it does not (see the measurement below).
+  // 5.4 degrees and 7.7 mm off; the same run on the small sequence, with highlights, ended 3.59 deg / 4.92 mm off.
   const std::string seq = c3reg_test::matte_sequence_dir();
   REQUIRE(std::filesystem::exists(seq + "/config.yaml"));
   {
     // The same scene and noise as the small sequence, less the highlights: never brighter, much darker where they were.
-    const cv::Mat matte = cv::imread(seq + "/rgb/0005.png"), glossy = cv::imread(c3reg_test::small_sequence_dir() + "/rgb/0005.png");
+    const cv::Mat matte = cv::imread(seq + "/rgb/0005.png");
+    const cv::Mat glossy = cv::imread(c3reg_test::small_sequence_dir() + "/rgb/0005.png");
     REQUIRE(matte.size() == glossy.size());
     cv::Mat brighter, darker;
     cv::compare(matte, glossy + cv::Scalar::all(1), brighter, cv::CMP_GT);
