@@ -58,8 +58,12 @@ TEST_CASE("a small registration recovers the hidden ground truth and writes a co
   REQUIRE(std::filesystem::exists(seq + "/config.yaml"));
   c3reg_test::TempDir out("e2e");
   auto reg = c3reg_test::run_c3reg("register " + seq + "/config.yaml --quiet --out " + out / "result" +
-                                   " --set keyframes.K=3 --set optimizer.1.population=24 --set optimizer.1.max_generations=40"
-                                   " --set registration.scales=[0.25,0.5,1]");
+                                   " --set keyframes.K=3 --set registration.scales=[0.25,0.5,1]"
+                                   // Three stages, as synth wrote them before it chose scales by resolution (this
+                                   // 338-px fixture now gets two), with a small, capped first one: seconds, not minutes.
+                                   " --set 'optimizer=[{plugin: cmaes, population: 24, sigma0: 0.1, tol_sigma: 0.01,"
+                                   " max_generations: 40}, {plugin: cmaes, population: 24, sigma0: 0.3, tol_sigma: 0.005},"
+                                   " {plugin: cmaes, population: 12, sigma0: 0.3, tol_sigma: 0.005}]'");
   INFO(reg.output);
   REQUIRE(reg.exit_code == 0);
   const Errors e = evaluated(out / "result/result.yaml", seq + "/gt.yaml");
