@@ -4,6 +4,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+
 #include <opencv2/imgcodecs.hpp>
 
 #include <fstream>
@@ -156,6 +158,31 @@ TEST_CASE("the colour domain registers a matte sequence from its frames' edges, 
   // the start's error (2.7 deg, 3.8 mm) fails.
   CHECK(e.r1_deg < 2.5);
   CHECK(e.t1_mm < 2.9);
+}
+
+TEST_CASE("registration.candidates: the later stage runs from each distinct start and keeps the lowest loss",
+          "[end-to-end]") {
+  // Two cheap stages (a few seconds): the second starts from the first's three best distinct points.
+  const std::string seq = c3reg_test::small_sequence_dir();
+  c3reg_test::TempDir out("candidates");
+  const auto r = c3reg_test::run_c3reg(
+      "register " + seq + "/config.yaml --quiet --out " + out / "result" +
+      " --set keyframes.K=2 --set 'registration.scales=[0.125,0.25]' --set registration.candidates=3"
+      " --set registration.face_recentres=0 --set optimizer=cmaes --set optimizer.population=8"
+      " --set optimizer.max_generations=6 --set quality.uncertainty=false --set quality.frame_scores=false"
+      " --set registration.write_overlays=false");
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  CHECK_THAT(r.output, Contains("stage 2 start 3/3"));
+  const YAML::Node result = YAML::LoadFile(out / "result/result.yaml");
+  REQUIRE(result["stages"].size() == 2);
+  CHECK(result["stages"][0]["start_losses"].size() == 1);
+  const auto losses = result["stages"][1]["start_losses"].as<std::vector<double>>();
+  REQUIRE(losses.size() == 3);
+  // The stage's loss is the best start's, and its evaluations are every start's.
+  CHECK(result["stages"][1]["best_loss"].as<double>() <= *std::min_element(losses.begin(), losses.end()) + 1e-12);
+  CHECK(result["stages"][1]["evaluations"].as<long>() >= 3 * 8);
+  CHECK(result["stages"][1]["pivot_model_mm"].size() == 3);
 }
 
 TEST_CASE("the same config and seed register to the same transform, to every digit", "[end-to-end]") {

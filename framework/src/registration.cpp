@@ -136,8 +136,9 @@ Eigen::Isometry3d run_registration(const RunConfig& run, const Registry& registr
       record.half_range = half_range;
       record.width_px = camera_s->width_px();
       record.height_px = camera_s->height_px();
-      const std::string label = "stage " + std::to_string(stage + 1) +
-                                (n_starts > 1 ? " start " + std::to_string(start_index + 1) + "/" + std::to_string(n_starts) : "");
+      const std::string of_starts =
+          n_starts > 1 ? " start " + std::to_string(start_index + 1) + "/" + std::to_string(n_starts) : "";
+      const std::string label = "stage " + std::to_string(stage + 1) + of_starts;
       for (int attempt = 0;; ++attempt) {
         out.objective = make_stage_objective(run, in, stage, out.T_result, half_range);
         auto optimizer = registry.create<Optimizer>(stage_optimizer.name, stage_optimizer.params);
@@ -157,7 +158,7 @@ Eigen::Isometry3d run_registration(const RunConfig& run, const Registry& registr
           GenerationRow row{static_cast<int>(stage), r, r.best_x.head<6>().cwiseProduct(half_range)};
           rows.push_back(row);
           if (!options.quiet)
-            log << label << "/" << n_stages << " scale " << scale << "  gen " << r.generation << "  evals " << r.evaluations
+            log << "stage " << stage + 1 << "/" << n_stages << of_starts << " scale " << scale << "  gen " << r.generation << "  evals " << r.evaluations
                 << "  best " << number_text(r.best_value, 8) << "  mean " << number_text(r.mean_value, 8) << "  sigma "
                 << number_text(r.sigma, 3) << "  " << number_text(seconds_since(t_stage), 3) << " s\n"
                 << std::flush;
