@@ -158,8 +158,8 @@ Eigen::Isometry3d run_registration(const RunConfig& run, const Registry& registr
           GenerationRow row{static_cast<int>(stage), r, r.best_x.head<6>().cwiseProduct(half_range)};
           rows.push_back(row);
           if (!options.quiet)
-            log << "stage " << stage + 1 << "/" << n_stages << of_starts << " scale " << scale << "  gen " << r.generation << "  evals " << r.evaluations
-                << "  best " << number_text(r.best_value, 8) << "  mean " << number_text(r.mean_value, 8) << "  sigma "
+            log << "stage " << stage + 1 << "/" << n_stages << of_starts << " scale " << scale << "  gen " << r.generation
+                << "  evals " << r.evaluations << "  best " << number_text(r.best_value, 8) << "  mean " << number_text(r.mean_value, 8) << "  sigma "
                 << number_text(r.sigma, 3) << "  " << number_text(seconds_since(t_stage), 3) << " s\n"
                 << std::flush;
         };
