@@ -21,6 +21,9 @@ keyframes:
   K: 5                         # the paper's choice
   interval: 0                  # δ in frames; 0 = num_frames / K
   first: -1                    # -1 = δ / 2
+  select: interval             # interval: every δ-th frame (the paper); edges: per window of num_frames / K, the
+                               # frames whose target edges together best constrain shift, roll and zoom
+  candidates_per_window: 8     # select: edges: frames scored per window
 edges:
   sigma_px: 3.0                # Gaussian blur of the binary Canny edges, in each stage's own pixels
   canny_low: 0.04              # thresholds on the per-pixel derivative of log depth

@@ -23,12 +23,13 @@ RegistrationInputs load_registration_inputs(const RunConfig& run, const Registry
 
   // Every input is read and checked before the first render.
   in.num_frames = sequence_frame_count(seq);
-  in.keyframes = run.keyframes.indices(in.num_frames);
   in.pose_log = std::make_unique<PoseLog>(seq.pose_log_path, seq.pose_log_order);
-  for (int f : in.keyframes)
-    in.T_world_camera.push_back(camera_pose_from_robot(seq.hand_eye, in.pose_log->at(seq.frame_time_s(f))));
   in.mask = load_sequence_mask(seq, W, H);
   in.domain = feature_domain_from_name(run.registration.domain);
+  in.keyframes = choose_keyframes(run, *in.camera, in.mask, in.domain == FeatureDomain::Colour, in.num_frames,
+                                  [&](int frame) { return frame_target_image(run, in, frame); });
+  for (int f : in.keyframes)
+    in.T_world_camera.push_back(camera_pose_from_robot(seq.hand_eye, in.pose_log->at(seq.frame_time_s(f))));
   in.rgb.resize(in.keyframes.size());
   in.target_images.resize(in.keyframes.size());
   for (std::size_t k = 0; k < in.keyframes.size(); ++k)
@@ -41,16 +42,21 @@ RegistrationInputs load_registration_inputs(const RunConfig& run, const Registry
 }
 
 cv::Mat frame_target_image(const RunConfig& run, const RegistrationInputs& inputs, int frame, cv::Mat* rgb) {
+  return frame_target_image(run, *inputs.camera, *inputs.depth_estimator, inputs.domain, frame, rgb);
+}
+
+cv::Mat frame_target_image(const RunConfig& run, const CameraModel& camera, const DepthEstimator& estimator,
+                           FeatureDomain domain, int frame, cv::Mat* rgb) {
   const SequenceSettings& seq = run.sequence;
   KeyframeInput kf;
   kf.frame_index = frame;
   kf.rgb_path = seq.rgb_path(frame);
-  kf.width_px = inputs.camera->width_px();
-  kf.height_px = inputs.camera->height_px();
+  kf.width_px = camera.width_px();
+  kf.height_px = camera.height_px();
   kf.rgb = read_rgb_frame(kf.rgb_path, kf.width_px, kf.height_px, seq.camera_size_origin);
   kf.sequence_dir = seq.dir;
   if (rgb) *rgb = kf.rgb;
-  if (inputs.domain == FeatureDomain::Colour) {
+  if (domain == FeatureDomain::Colour) {
     // Video is gamma-encoded; the edges are taken of linear intensity, as the render's (sRGB's 2.2).
     cv::Mat grey, linear;
     cv::cvtColor(kf.rgb, grey, cv::COLOR_BGR2GRAY);
@@ -58,7 +64,7 @@ cv::Mat frame_target_image(const RunConfig& run, const RegistrationInputs& input
     cv::pow(grey, 2.2, linear);
     return linear;
   }
-  return estimate_target_depth(*inputs.depth_estimator, run.depth_estimator.name, kf);
+  return estimate_target_depth(estimator, run.depth_estimator.name, kf);
 }
 
 std::shared_ptr<const CameraModel> stage_camera(const RunConfig& run, const RegistrationInputs& inputs, std::size_t stage) {

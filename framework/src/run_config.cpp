@@ -44,7 +44,13 @@ const std::vector<SectionSpec>& framework_sections() {
        "which frames are registered",
        {ParamSpec::Int("K", 5, 1, 10000, "number of keyframes"),
         ParamSpec::Int("interval", 0, 0, 100000000, "keyframe interval δ in frames; 0 = num_frames / K"),
-        ParamSpec::Int("first", -1, -1, 100000000, "index of the first keyframe; -1 = δ / 2")}},
+        ParamSpec::Int("first", -1, -1, 100000000, "index of the first keyframe; -1 = δ / 2 (select: interval)"),
+        ParamSpec::Choice("select", "interval", {"interval", "edges"},
+                          "interval: every δ-th frame (the paper); edges: one frame per window of num_frames / K, "
+                          "chosen so that the keyframes' target edges together constrain in-plane shift, roll and "
+                          "zoom best (D-optimal, keyframe_selection.h)"),
+        ParamSpec::Int("candidates_per_window", 8, 1, 100000,
+                       "select: edges: frames scored per window (each costs one target depth and its edges)")}},
       {"edges",
        "Canny edges of depth, blurred with a normalized Gaussian (the paper's E(D))",
        {ParamSpec::Double("sigma_px", 3.0, 0, 10, "px", "Gaussian blur of the binary edges, in each stage's pixels"),
@@ -204,6 +210,8 @@ RunConfig resolve_run_config(Config config, const Registry& registry) {
   run.keyframes.K = static_cast<int>(kf.get_int("K"));
   run.keyframes.interval = static_cast<int>(kf.get_int("interval"));
   run.keyframes.first = static_cast<int>(kf.get_int("first"));
+  run.keyframes.select = kf.get_string("select");
+  run.keyframes.candidates_per_window = static_cast<int>(kf.get_int("candidates_per_window"));
 
   Params ed = section("edges");
   run.edges.sigma_px = ed.get_double("sigma_px");

@@ -43,6 +43,9 @@ RegistrationInputs load_registration_inputs(const RunConfig& run, const Registry
 // A frame's target image at full camera size, checked as the keyframes' are: the depth estimator's depth (mm), or
 // (colour domain) the grey frame, linear in [0, 1]. *rgb (if given) receives the frame.
 cv::Mat frame_target_image(const RunConfig& run, const RegistrationInputs& inputs, int frame, cv::Mat* rgb = nullptr);
+// The same for jobs without RegistrationInputs (c3reg align).
+cv::Mat frame_target_image(const RunConfig& run, const CameraModel& camera, const DepthEstimator& estimator,
+                           FeatureDomain domain, int frame, cv::Mat* rgb = nullptr);
 
 // The camera of stage `stage` (0-based): the full camera scaled by registration.scales[stage].
 std::shared_ptr<const CameraModel> stage_camera(const RunConfig& run, const RegistrationInputs& inputs, std::size_t stage);

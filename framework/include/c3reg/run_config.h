@@ -34,7 +34,10 @@ struct KeyframeSettings {
   int K = 5;
   int interval = 0;  // δ in frames; 0 = num_frames / K
   int first = -1;    // first keyframe; -1 = δ / 2, centring the K keyframes in the sequence
-  std::vector<int> indices(int num_frames) const;  // Error if the keyframes do not fit in the sequence
+  std::string select = "interval";  // "interval" (indices() below) or "edges" (choose_keyframes, sequence_inputs.h)
+  int candidates_per_window = 8;    // select: edges
+  // The interval keyframes; Error if they do not fit in the sequence.
+  std::vector<int> indices(int num_frames) const;
 };
 
 struct RegistrationSettings {

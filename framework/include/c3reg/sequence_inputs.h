@@ -1,6 +1,9 @@
 // Inputs every job reads from a sequence the same way: the scope's mask and the number of video frames.
 #pragma once
 
+#include <functional>
+#include <vector>
+
 #include <opencv2/core.hpp>
 
 #include "c3reg/camera_model.h"
@@ -27,6 +30,13 @@ cv::Mat estimate_target_depth(const DepthEstimator& estimator, const std::string
 // sequence.num_frames when set, else the number of consecutive RGB frames from frame 0 (Error naming the first
 // frame's path when there is none).
 int sequence_frame_count(const SequenceSettings& sequence);
+
+// The run's keyframes. select: interval gives keyframes.indices(); select: edges scores candidate frames on their
+// target edges at the finest stage's scale, as that stage's loss sees them, and takes the D-optimal set
+// (keyframe_selection.h). target_at(frame) is a frame's target image at full camera size: depth in mm, or
+// (colour_domain) linear grey in [0, 1]. mask_full is the scope mask at full size (empty = none).
+std::vector<int> choose_keyframes(const RunConfig& run, const CameraModel& camera, const cv::Mat& mask_full,
+                                  bool colour_domain, int num_frames, const std::function<cv::Mat(int)>& target_at);
 
 // Every file and folder a job reads from the sequence (the config, mesh, frames, pose log, mask, and a depth
 // estimator's `folder`), for refusing an output that would replace one of them (refuse_output_over_inputs).

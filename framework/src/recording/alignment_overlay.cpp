@@ -10,6 +10,7 @@
 #include "c3reg/edges.h"
 #include "c3reg/error.h"
 #include "c3reg/image_io.h"
+#include "c3reg/registration_inputs.h"
 #include "c3reg/sequence_inputs.h"
 
 namespace c3reg {
@@ -50,8 +51,12 @@ AlignmentOverlay::AlignmentOverlay(const RunConfig& run, const Registry& registr
     fail("preview scale " + number_text(preview_scale) + ": must be in (0, 1] (a fraction of the camera's size)");
   const int W = camera_->width_px(), H = camera_->height_px();
   num_frames_ = sequence_frame_count(sequence_);
-  keyframes_ = run.keyframes.indices(num_frames_);
   mask_full_ = load_sequence_mask(sequence_, W, H);
+  // The keyframes the registration of this config will use, chosen the same way.
+  const FeatureDomain domain = feature_domain_from_name(run.registration.domain);
+  keyframes_ = choose_keyframes(run, *camera_, mask_full_, domain == FeatureDomain::Colour, num_frames_, [&](int frame) {
+    return frame_target_image(run, *camera_, *depth_estimator_, domain, frame);
+  });
   if (!mask_full_.empty()) outside_mask_ = mask_full_ == 0;
   preview_camera_ = preview_scale == 1.0 ? camera_ : std::make_shared<ScaledCamera>(camera_, preview_scale);
   const int w = preview_camera_->width_px(), h = preview_camera_->height_px();
