@@ -23,5 +23,7 @@ target_compile_definitions(c3reg_tests PRIVATE C3REG_SOURCE_DIR="${PROJECT_SOURC
 # Tests that load plugins or run the program need them built first.
 add_dependencies(c3reg_tests c3reg ${plugin_targets})
 add_subdirectory(broken_plugins)
-catch_discover_tests(c3reg_tests PROPERTIES TIMEOUT 300)
+# The timeout only guards against a hang. The system tests register real sequences: on a 2-core AMD EPYC VM under
+# ctest -j2, beside the fuzz tree's build, the end-to-end registration and the quick paper sweeps took over 300 s.
+catch_discover_tests(c3reg_tests PROPERTIES TIMEOUT 900)
 include(${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_tests.cmake)
