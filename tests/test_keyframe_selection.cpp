@@ -64,7 +64,9 @@ TEST_CASE("a ring about the image centre says nothing about the roll, an off-cen
 
 TEST_CASE("select_keyframes_by_information takes the set whose information is jointly best", "[keyframes]") {
   // Two windows of 10 frames; candidates in their central three quarters, 1..8 and 11..18.
-  auto diag = [](double a, double b, double c, double d) { return Eigen::Vector4d(a, b, c, d).asDiagonal().toDenseMatrix(); };
+  auto diag = [](double a, double b, double c, double d) {
+    return Eigen::Vector4d(a, b, c, d).asDiagonal().toDenseMatrix();
+  };
   int calls = 0;
   auto info = [&](int frame) -> Eigen::Matrix4d {
     ++calls;

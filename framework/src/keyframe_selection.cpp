@@ -78,7 +78,8 @@ KeyframeSelection select_keyframes_by_information(int num_frames, int K, int can
       w.push_back((lo + hi) / 2);
     } else {
       for (int i = 0; i < candidates_per_window; ++i) {
-        const int f = lo + static_cast<int>(std::lround(static_cast<double>(i) * (hi - lo) / (candidates_per_window - 1)));
+        const double step = static_cast<double>(hi - lo) / (candidates_per_window - 1);
+        const int f = lo + static_cast<int>(std::lround(i * step));
         if (w.empty() || w.back() != f) w.push_back(f);
       }
     }

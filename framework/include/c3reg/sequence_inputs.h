@@ -1,4 +1,4 @@
-// Inputs every job reads from a sequence the same way: the scope's mask and the number of video frames.
+// Inputs every job reads from a sequence the same way: the scope's mask, the number of video frames, the keyframes.
 #pragma once
 
 #include <functional>

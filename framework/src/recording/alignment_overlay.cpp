@@ -54,9 +54,8 @@ AlignmentOverlay::AlignmentOverlay(const RunConfig& run, const Registry& registr
   mask_full_ = load_sequence_mask(sequence_, W, H);
   // The keyframes the registration of this config will use, chosen the same way.
   const FeatureDomain domain = feature_domain_from_name(run.registration.domain);
-  keyframes_ = choose_keyframes(run, *camera_, mask_full_, domain == FeatureDomain::Colour, num_frames_, [&](int frame) {
-    return frame_target_image(run, *camera_, *depth_estimator_, domain, frame);
-  });
+  auto target_at = [&](int frame) { return frame_target_image(run, *camera_, *depth_estimator_, domain, frame); };
+  keyframes_ = choose_keyframes(run, *camera_, mask_full_, domain == FeatureDomain::Colour, num_frames_, target_at);
   if (!mask_full_.empty()) outside_mask_ = mask_full_ == 0;
   preview_camera_ = preview_scale == 1.0 ? camera_ : std::make_shared<ScaledCamera>(camera_, preview_scale);
   const int w = preview_camera_->width_px(), h = preview_camera_->height_px();
