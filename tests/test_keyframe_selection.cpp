@@ -94,7 +94,7 @@ TEST_CASE("select_keyframes_by_information takes the set whose information is jo
 }
 
 TEST_CASE("choose_keyframes with select: edges skips frames whose depth has no edges", "[keyframes]") {
-  const c3reg::PinholeCamera camera(160, 120, 120, 120, 79.5, 59.5);
+  const auto camera = std::make_shared<const c3reg::PinholeCamera>(160, 120, 120, 120, 79.5, 59.5);
   // A flat wall at 60 mm, and in frames 3 and 15 a box standing out of it to 40 mm, off the image centre.
   auto depth_of = [](int frame) {
     cv::Mat depth(120, 160, CV_32F, cv::Scalar(60));

@@ -1,7 +1,5 @@
 // The run's keyframes from its config: the paper's interval, or the frames whose target edges inform the
 // registration most (the algorithm is keyframe_selection.cpp; this reads the frames as the finest stage sees them).
-#include <memory>
-
 #include "c3reg/edges.h"
 #include "c3reg/error.h"
 #include "c3reg/keyframe_selection.h"
@@ -9,16 +7,15 @@
 
 namespace c3reg {
 
-std::vector<int> choose_keyframes(const RunConfig& run, const CameraModel& camera, const cv::Mat& mask_full,
-                                  bool colour_domain, int num_frames, const std::function<cv::Mat(int)>& target_at) {
+std::vector<int> choose_keyframes(const RunConfig& run, std::shared_ptr<const CameraModel> camera,
+                                  const cv::Mat& mask_full, bool colour_domain, int num_frames,
+                                  const std::function<cv::Mat(int)>& target_at) {
   const KeyframeSettings& kf = run.keyframes;
   if (kf.select == "interval") return kf.indices(num_frames);
   if (kf.select != "edges") fail("keyframes.select '" + kf.select + "': expected interval or edges");
   // The finest stage decides the final accuracy, and the coarse ones see the same edges blurred.
-  const double scale = run.registration.scales.back();
-  std::shared_ptr<const CameraModel> full(&camera, [](const CameraModel*) {});
-  const ScaledCamera finest(full, scale);
-  const CameraModel& at = scale == 1.0 ? camera : static_cast<const CameraModel&>(finest);
+  const auto finest = camera_at_scale(std::move(camera), run.registration.scales.back());
+  const CameraModel& at = *finest;
   const cv::Mat scope = mask_full.empty() ? cv::Mat(at.height_px(), at.width_px(), CV_8U, cv::Scalar(255))
                                           : mask_at_camera_size(mask_full, at);
   const cv::Mat valid = make_valid_mask(scope, run.edges.border_erosion_px);

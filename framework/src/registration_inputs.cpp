@@ -26,7 +26,7 @@ RegistrationInputs load_registration_inputs(const RunConfig& run, const Registry
   in.pose_log = std::make_unique<PoseLog>(seq.pose_log_path, seq.pose_log_order);
   in.mask = load_sequence_mask(seq, W, H);
   in.domain = feature_domain_from_name(run.registration.domain);
-  in.keyframes = choose_keyframes(run, *in.camera, in.mask, in.domain == FeatureDomain::Colour, in.num_frames,
+  in.keyframes = choose_keyframes(run, in.camera, in.mask, in.domain == FeatureDomain::Colour, in.num_frames,
                                   [&](int frame) { return frame_target_image(run, in, frame); });
   for (int f : in.keyframes)
     in.T_world_camera.push_back(camera_pose_from_robot(seq.hand_eye, in.pose_log->at(seq.frame_time_s(f))));
@@ -68,9 +68,7 @@ cv::Mat frame_target_image(const RunConfig& run, const CameraModel& camera, cons
 }
 
 std::shared_ptr<const CameraModel> stage_camera(const RunConfig& run, const RegistrationInputs& inputs, std::size_t stage) {
-  const double scale = run.registration.scales.at(stage);
-  if (scale == 1.0) return inputs.camera;
-  return std::make_shared<ScaledCamera>(inputs.camera, scale);
+  return camera_at_scale(inputs.camera, run.registration.scales.at(stage));
 }
 
 TransformParams stage_half_range(const RegistrationSettings& settings, std::size_t stage) {

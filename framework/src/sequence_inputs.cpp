@@ -27,6 +27,11 @@ cv::Mat load_sequence_mask(const SequenceSettings& s, int width, int height) {
   return mask > 127;
 }
 
+std::shared_ptr<const CameraModel> camera_at_scale(std::shared_ptr<const CameraModel> camera, double scale) {
+  if (scale == 1.0) return camera;
+  return std::make_shared<ScaledCamera>(std::move(camera), scale);
+}
+
 cv::Mat mask_at_camera_size(const cv::Mat& mask, const CameraModel& camera) {
   if (mask.empty()) return mask;
   cv::Mat out;

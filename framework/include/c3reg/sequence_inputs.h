@@ -2,6 +2,7 @@
 #pragma once
 
 #include <functional>
+#include <memory>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -15,6 +16,9 @@ namespace c3reg {
 // The sequence's mask as CV_8U 0/255 (non-zero = usable image), or an empty Mat when the sequence has none.
 // Error naming the file when it is missing, unreadable or not width x height.
 cv::Mat load_sequence_mask(const SequenceSettings& sequence, int width_px, int height_px);
+
+// The camera of a coarse-to-fine stage (or a preview) at `scale` of the full one: the full camera itself at 1.
+std::shared_ptr<const CameraModel> camera_at_scale(std::shared_ptr<const CameraModel> camera, double scale);
 
 // A coarse-to-fine stage's (or a preview's) inputs at its camera's size, as the registration makes them. The mask
 // (CV_8U 0/255; empty stays empty): area-averaged, then image where over half. An image (depth, grey): area-averaged,
@@ -35,8 +39,9 @@ int sequence_frame_count(const SequenceSettings& sequence);
 // target edges at the finest stage's scale, as that stage's loss sees them, and takes the D-optimal set
 // (keyframe_selection.h). target_at(frame) is a frame's target image at full camera size: depth in mm, or
 // (colour_domain) linear grey in [0, 1]. mask_full is the scope mask at full size (empty = none).
-std::vector<int> choose_keyframes(const RunConfig& run, const CameraModel& camera, const cv::Mat& mask_full,
-                                  bool colour_domain, int num_frames, const std::function<cv::Mat(int)>& target_at);
+std::vector<int> choose_keyframes(const RunConfig& run, std::shared_ptr<const CameraModel> camera,
+                                  const cv::Mat& mask_full, bool colour_domain, int num_frames,
+                                  const std::function<cv::Mat(int)>& target_at);
 
 // Every file and folder a job reads from the sequence (the config, mesh, frames, pose log, mask, and a depth
 // estimator's `folder`), for refusing an output that would replace one of them (refuse_output_over_inputs).

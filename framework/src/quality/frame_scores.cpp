@@ -35,7 +35,7 @@ FrameScores score_frames(const Renderer& renderer, const Loss& loss, const std::
   if (frames.size() != T_world_camera.size()) fail("internal error: score_frames: frames and poses differ in number");
   FrameScores out;
   out.scale = scale;
-  auto stage_camera = scale == 1.0 ? camera : std::make_shared<ScaledCamera>(camera, scale);
+  auto stage_camera = camera_at_scale(camera, scale);
   const cv::Mat mask = mask_at_camera_size(scope_mask, *stage_camera);
   // A chunk of frames at a time: an objective holds its targets' features, and a whole video's would not fit.
   constexpr std::size_t kChunk = 16;

@@ -55,9 +55,9 @@ AlignmentOverlay::AlignmentOverlay(const RunConfig& run, const Registry& registr
   // The keyframes the registration of this config will use, chosen the same way.
   const FeatureDomain domain = feature_domain_from_name(run.registration.domain);
   auto target_at = [&](int frame) { return frame_target_image(run, *camera_, *depth_estimator_, domain, frame); };
-  keyframes_ = choose_keyframes(run, *camera_, mask_full_, domain == FeatureDomain::Colour, num_frames_, target_at);
+  keyframes_ = choose_keyframes(run, camera_, mask_full_, domain == FeatureDomain::Colour, num_frames_, target_at);
   if (!mask_full_.empty()) outside_mask_ = mask_full_ == 0;
-  preview_camera_ = preview_scale == 1.0 ? camera_ : std::make_shared<ScaledCamera>(camera_, preview_scale);
+  preview_camera_ = camera_at_scale(camera_, preview_scale);
   const int w = preview_camera_->width_px(), h = preview_camera_->height_px();
   const cv::Mat mask_preview =
       mask_full_.empty() ? cv::Mat(h, w, CV_8U, cv::Scalar(255)) : mask_at_camera_size(mask_full_, *preview_camera_);
