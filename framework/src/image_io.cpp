@@ -48,8 +48,12 @@ cv::Mat read_rgb_frame(const std::string& path, int expected_width, int expected
   if (image.cols != expected_width || image.rows != expected_height)
     fail(path + ": frame is " + std::to_string(image.cols) + "x" + std::to_string(image.rows) + ", expected " +
          std::to_string(expected_width) + "x" + std::to_string(expected_height) + " (" + size_origin + ")");
+  return as_bgr8(image, path);
+}
+
+cv::Mat as_bgr8(cv::Mat image, const std::string& name) {
   if (image.depth() == CV_16U) image.convertTo(image, CV_8U, 1.0 / 257.0);
-  if (image.depth() != CV_8U) fail(path + ": expected an 8- or 16-bit image");
+  if (image.depth() != CV_8U) fail(name + ": expected an 8- or 16-bit image");
   if (image.channels() == 1) cv::cvtColor(image, image, cv::COLOR_GRAY2BGR);
   if (image.channels() == 4) cv::cvtColor(image, image, cv::COLOR_BGRA2BGR);
   return image;

@@ -3,9 +3,10 @@
 // Frames are decoded in order and never found by seeking: CAP_PROP_POS_FRAMES lands on the nearest key frame, or a
 // frame or two off, for some codecs and containers (inter-frame codecs in MP4 with B-frames, variable frame rates),
 // and a registration that read frame 1201 for frame 1200 would be wrong without a sign. A read ahead of the decoder
-// decodes forward (grab() skips what is not asked for); a read behind it reopens the file and decodes from frame 0;
-// the last kCachedFrames frames are kept, so jobs that read in order from several threads (undistort, the frame
-// scores) never decode a frame twice. Every job reads in increasing order except `c3reg align`'s slider.
+// decodes forward (grab() skips what is not asked for, the kCachedFrames frames before the asked one are decoded and
+// kept); a read behind it reopens the file and decodes from frame 0. So jobs that read in order from several threads
+// (undistort, the frame scores), whose reads may arrive a few frames out of order, never decode a frame twice. Every
+// job reads in increasing order except `c3reg align`'s slider.
 #include <cmath>
 #include <cstdlib>
 #include <deque>
@@ -19,6 +20,7 @@
 #include "c3reg/atomic_file.h"
 #include "c3reg/error.h"
 #include "c3reg/frame_source.h"
+#include "c3reg/image_io.h"
 
 namespace c3reg {
 
@@ -58,10 +60,23 @@ void open_capture(const std::string& path, cv::VideoCapture* capture) {
          "; expected a video file such as H.264 in mp4 or MJPG in avi)");
 }
 
+VideoHeader header_of(const std::string& path, cv::VideoCapture& capture) {
+  VideoHeader h;
+  const double count = capture.get(cv::CAP_PROP_FRAME_COUNT);
+  h.frame_count = std::isfinite(count) && count > 0 && count < 2e9 ? static_cast<int>(std::lround(count)) : 0;
+  const double fps = capture.get(cv::CAP_PROP_FPS);
+  h.frames_per_second = std::isfinite(fps) && fps > 0 ? fps : 0;
+  h.width_px = static_cast<int>(capture.get(cv::CAP_PROP_FRAME_WIDTH));
+  h.height_px = static_cast<int>(capture.get(cv::CAP_PROP_FRAME_HEIGHT));
+  if (h.width_px <= 0 || h.height_px <= 0) fail(path + ": the video does not say its frame size");
+  return h;
+}
+
 class VideoFrameSource : public FrameSource {
  public:
   VideoFrameSource(const SequenceSettings& sequence, int width_px, int height_px) : path_(sequence.video_path) {
-    const VideoHeader header = read_video_header(path_);
+    open_capture(path_, &capture_);  // kept: the first read decodes from it, at frame 0
+    const VideoHeader header = header_of(path_, capture_);
     fps_ = header.frames_per_second;
     const cv::Size file_size(header.width_px, header.height_px);
     // sequence.num_frames is the header's count or fewer (resolve_video_sequence); a hand-made SequenceSettings
@@ -94,23 +109,25 @@ class VideoFrameSource : public FrameSource {
       open_capture(path_, &capture_);
       next_ = 0;
     }
-    for (; next_ < index; ++next_)
+    for (; next_ + static_cast<int>(kCachedFrames) <= index; ++next_)
       if (!capture_.grab()) fail_ended();
-    cv::Mat frame;
-    if (!capture_.read(frame) || frame.empty()) fail_ended();
-    ++next_;
-    if (frame.cols != size_.width || frame.rows != size_.height)
-      fail(frame_name(index) + ": frame is " + std::to_string(frame.cols) + "x" + std::to_string(frame.rows) +
-           ", but the video's first frames are " + std::to_string(size_.width) + "x" + std::to_string(size_.height));
-    if (frame.depth() != CV_8U) fail(frame_name(index) + ": expected 8-bit frames");
-    if (frame.channels() == 1) cv::cvtColor(frame, frame, cv::COLOR_GRAY2BGR);
-    if (frame.channels() == 4) cv::cvtColor(frame, frame, cv::COLOR_BGRA2BGR);
-    cache_.emplace_back(index, frame);
-    if (cache_.size() > kCachedFrames) cache_.pop_front();
-    return frame.clone();
+    while (next_ <= index) decode_next();  // the frames just before `index` too: another thread may ask for them
+    return cache_.back().second.clone();
   }
 
  private:
+  // Decodes frame next_ into the cache.
+  void decode_next() {
+    cv::Mat frame;
+    if (!capture_.read(frame) || frame.empty()) fail_ended();
+    if (frame.cols != size_.width || frame.rows != size_.height)
+      fail(frame_name(next_) + ": frame is " + std::to_string(frame.cols) + "x" + std::to_string(frame.rows) +
+           ", but the video's first frames are " + std::to_string(size_.width) + "x" + std::to_string(size_.height));
+    cache_.emplace_back(next_, as_bgr8(frame, frame_name(next_)));
+    if (cache_.size() > kCachedFrames) cache_.pop_front();
+    ++next_;
+  }
+
   [[noreturn]] void fail_ended() const {
     fail(frame_name(next_) + ": the video ends (or cannot be decoded) here, though it was taken to have " +
          std::to_string(count_) + " frames; set sequence.num_frames: " + std::to_string(next_) +
@@ -132,16 +149,7 @@ class VideoFrameSource : public FrameSource {
 VideoHeader read_video_header(const std::string& path) {
   cv::VideoCapture capture;
   open_capture(path, &capture);
-  VideoHeader h;
-  const double count = capture.get(cv::CAP_PROP_FRAME_COUNT);
-  h.frame_count = std::isfinite(count) && count > 0 && count < 2e9 ? static_cast<int>(std::lround(count)) : 0;
-  const double fps = capture.get(cv::CAP_PROP_FPS);
-  h.frames_per_second = std::isfinite(fps) && fps > 0 ? fps : 0;
-  h.width_px = static_cast<int>(capture.get(cv::CAP_PROP_FRAME_WIDTH));
-  h.height_px = static_cast<int>(capture.get(cv::CAP_PROP_FRAME_HEIGHT));
-  h.backend = capture.getBackendName();
-  if (h.width_px <= 0 || h.height_px <= 0) fail(path + ": the video does not say its frame size");
-  return h;
+  return header_of(path, capture);
 }
 
 std::unique_ptr<FrameSource> open_video_frame_source(const SequenceSettings& sequence, int width_px, int height_px) {

@@ -38,7 +38,6 @@ struct VideoHeader {
   int frame_count = 0;  // CAP_PROP_FRAME_COUNT: 0 when the container does not say
   double frames_per_second = 0;
   int width_px = 0, height_px = 0;
-  std::string backend;  // e.g. "FFMPEG"
 };
 // Error naming the file when it is missing or no backend can open it as a video.
 VideoHeader read_video_header(const std::string& path);

@@ -13,6 +13,8 @@ cv::Mat read_image(const std::string& path);
 // Reads an 8-bit colour frame (grey is expanded) and checks its size against the camera's.
 cv::Mat read_rgb_frame(const std::string& path, int expected_width, int expected_height,
                        const std::string& size_origin = "the camera's size");
+// A decoded frame as 8-bit BGR (16-bit scaled, grey and BGRA converted); Error naming `name` for another depth.
+cv::Mat as_bgr8(cv::Mat image, const std::string& name);
 // Writes through a temporary file renamed into place; Error naming the file on failure.
 void write_image(const std::string& path, const cv::Mat& image);
 
