@@ -9,7 +9,6 @@
 #include <iomanip>
 #include <list>
 #include <opencv2/imgproc.hpp>
-#include <yaml-cpp/yaml.h>
 #include <sstream>
 
 #include "c3reg/atomic_file.h"
@@ -69,13 +68,9 @@ cv::Mat overlay_image(const cv::Mat& rgb, const KeyframeFeatures& target, const 
   return base;
 }
 
-
-}  // namespace
-
+// The dry run's report: the resolved config and the stages that would run into `out_dir`.
 void describe_registration(const RunConfig& run, const std::string& out_dir, std::ostream& log) {
-  YAML::Emitter yaml;
-  yaml << resolved_config_yaml(run);
-  log << "# resolved config (" << run.config.path() << ", defaults filled in)\n" << yaml.c_str() << "\n";
+  log << resolved_config_text(run, resolved_config_yaml(run));
   log << "dry run: would register " << run.config.path() << " into " << out_dir
       << (path_exists(out_dir) ? " (replacing the result there)" : "") << ": loss '" << run.loss.name
       << "', camera '" << run.camera.name << "', renderer '" << run.renderer.name << "', "
@@ -89,6 +84,8 @@ void describe_registration(const RunConfig& run, const std::string& out_dir, std
   log << "nothing was run or written\n";
 }
 
+}  // namespace
+
 Eigen::Isometry3d run_registration(const RunConfig& run, const Registry& registry, const RegisterOptions& options,
                                    std::ostream& log) {
   const auto t_start = Clock::now();
@@ -99,10 +96,11 @@ Eigen::Isometry3d run_registration(const RunConfig& run, const Registry& registr
   std::string out_dir = options.out_dir.empty() ? join_path(seq.dir, "registration") : options.out_dir;
   // Refuse an existing result, or one over the run's inputs, before any work, so a long run never ends in "cannot
   // write" and never replaces what it read.
-  refuse_output_over_inputs(out_dir, sequence_input_paths(run));
+  const std::vector<std::string> inputs = sequence_input_paths(run);
+  refuse_output_over_inputs(out_dir, inputs);
   if (options.dry_run) {
     // The files are checked for existence only: reading them (the mesh, every frame) is the run's own first step.
-    for (const std::string& input : sequence_input_paths(run))
+    for (const std::string& input : inputs)
       if (!input.empty() && !path_exists(input)) fail(input + ": not found (an input " + run.config.path() + " names)");
     check_output_folder_replaceable(out_dir, options.overwrite);
     describe_registration(run, out_dir, log);

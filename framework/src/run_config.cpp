@@ -365,6 +365,10 @@ YAML::Node run_provenance_yaml(const RunConfig& run) {
   return n;
 }
 
+std::string resolved_config_text(const RunConfig& run, const YAML::Node& resolved) {
+  return "# resolved config (" + run.config.path() + ", defaults filled in)\n" + yaml_text(resolved);
+}
+
 YAML::Node resolved_config_yaml(const RunConfig& run) {
   YAML::Node out(YAML::NodeType::Map);
   out["seed"] = run.seed;

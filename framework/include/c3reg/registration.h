@@ -17,10 +17,8 @@ struct RegisterOptions {
   bool dry_run = false;    // check the config and the output folder, print the plan; run and write nothing
 };
 
-// The dry run's report: the resolved config (as YAML) and the stages that would run into `out_dir`.
-void describe_registration(const RunConfig& run, const std::string& out_dir, std::ostream& log);
-
-// Returns the final T_world_model (with options.dry_run: the initial one, after describe_registration). All input is checked (files, sizes, pose-log coverage) before optimizing.
+// Returns the final T_world_model. All input is checked (files, sizes, pose-log coverage) before optimizing. With
+// options.dry_run it prints the resolved config and the stages that would run, and returns the initial transform.
 Eigen::Isometry3d run_registration(const RunConfig& run, const Registry& registry, const RegisterOptions& options,
                                    std::ostream& log);
 

@@ -104,6 +104,8 @@ std::vector<std::string> config_plugin_paths(const Config& config);
 RunConfig resolve_run_config(Config config, const Registry& registry);
 // The resolved config (every default filled in), as written beside each result.
 YAML::Node resolved_config_yaml(const RunConfig& run);
+// A dry run's first block: "# resolved config (FILE, defaults filled in)" and that config as written (yaml_text).
+std::string resolved_config_text(const RunConfig& run, const YAML::Node& resolved);
 // Where a result of this run came from: c3reg_version, git_commit, date_utc, machine, seed, config_file.
 YAML::Node run_provenance_yaml(const RunConfig& run);
 

@@ -92,20 +92,21 @@ std::string first_difference(const YAML::Node& a, const YAML::Node& b) {
 }
 
 // Refuses a folder that holds something else, or an earlier render made with other settings (unless overwriting).
-void check_output_folder(const std::string& dir, const YAML::Node& settings, bool overwrite) {
-  if (!path_exists(dir)) return;
+// Returns the earlier render's record (a null node when there is none).
+YAML::Node check_output_folder(const std::string& dir, const YAML::Node& settings, bool overwrite) {
+  if (!path_exists(dir)) return YAML::Node();
   const std::string record = join_path(dir, kRecordName);
   if (!path_exists(record)) {
     if (!std::filesystem::is_directory(dir))
       fail(dir + ": exists and is not a folder (rendergt writes a folder of frames)");
-    if (std::filesystem::is_empty(dir)) return;
+    if (std::filesystem::is_empty(dir)) return YAML::Node();
     if (!overwrite)
       fail(dir + ": exists, is not empty and holds no " + kRecordName +
            ", so it is not an earlier rendergt output to resume; choose another --out");
     if (!is_c3reg_output(dir))
       fail(dir + ": is not a folder c3reg wrote (it holds neither " + kRecordName + " nor " + kOutputMarkerName +
            "), so --overwrite does not write into it; choose another --out");
-    return;
+    return YAML::Node();
   }
   const YAML::Node earlier = load_yaml_file(record, "record of the earlier render");
   if (yaml_text(earlier["settings"]) != yaml_text(settings) && !overwrite)
@@ -113,14 +114,12 @@ void check_output_folder(const std::string& dir, const YAML::Node& settings, boo
          first_difference(settings, earlier["settings"]) +
          "' differs), so its frames cannot be resumed; choose another --out, or --overwrite to render every frame "
          "again");
+  return earlier;
 }
 
-// The frames_per_second an earlier complete render of this folder measured; 0 if there is none.
-double earlier_rate(const std::string& dir) {
-  const std::string record = join_path(dir, kRecordName);
-  if (!path_exists(record)) return 0;
-  const YAML::Node earlier = load_yaml_file(record, "record of the earlier render");
-  const YAML::Node rate = earlier["frames_per_second"];
+// The frames_per_second an earlier render's record holds; 0 if there is none.
+double earlier_rate(const YAML::Node& earlier) {
+  const YAML::Node rate = earlier.IsMap() ? earlier["frames_per_second"] : YAML::Node();
   return rate && rate.IsScalar() ? std::max(0.0, rate.as<double>(0)) : 0;
 }
 
@@ -211,22 +210,22 @@ RenderGtReport run_rendergt(const RunConfig& run, const Registry& registry, cons
   std::vector<std::string> inputs = sequence_input_paths(run);
   inputs.push_back(options.transform_path);
   refuse_output_over_inputs(out_dir, inputs);
-  check_output_folder(out_dir, settings, options.overwrite);
+  const double earlier_frames_per_second = earlier_rate(check_output_folder(out_dir, settings, options.overwrite));
+  // Which frames are already written (none in a folder that does not exist yet); read only, as a dry run may.
+  std::vector<char> done(num_frames, 0);
+  int to_render = 0;
+  for (int f = 0; f < num_frames; ++f) {
+    done[f] = !options.overwrite && frame_complete(out_dir, f, options.exr);
+    to_render += !done[f];
+  }
   if (options.dry_run) {
-    int to_render = 0;
-    for (int f = 0; f < num_frames; ++f)
-      to_render += options.overwrite || !path_exists(out_dir) || !frame_complete(out_dir, f, options.exr);
-    YAML::Emitter yaml;
-    yaml << resolved;
-    log << "# resolved config (" << run.config.path() << ", defaults filled in)\n" << yaml.c_str() << "\n"
-        << "dry run: would render " << to_render << " of " << num_frames << " frames (" << W << "x" << H
+    log << resolved_config_text(run, resolved) << "dry run: would render " << to_render << " of " << num_frames << " frames (" << W << "x" << H
         << (options.exr ? ", with EXR" : "") << ") into " << out_dir << ", transform from " << transform_source
         << "\nnothing was rendered or written\n";
     RenderGtReport report;
     report.frames_total = num_frames;
     return report;
   }
-  const double earlier_frames_per_second = earlier_rate(out_dir);
   Mesh mesh = load_obj(seq.mesh_path);
   renderer->set_mesh(mesh);
   const RayTable rays = make_ray_table(*camera, mask);
@@ -250,12 +249,6 @@ RenderGtReport run_rendergt(const RunConfig& run, const Registry& registry, cons
   write_record(out_dir, record);  // first: a read-only or missing disk fails here, before any rendering
   write_c3vd_pose_file(join_path(out_dir, "pose.txt"), T_model_camera);
 
-  std::vector<char> done(num_frames, 0);
-  int to_render = 0;
-  for (int f = 0; f < num_frames; ++f) {
-    done[f] = !options.overwrite && frame_complete(out_dir, f, options.exr);
-    to_render += !done[f];
-  }
   const int threads = run.threads > 0 ? run.threads : omp_get_max_threads();
   log << "rendergt: " << num_frames << " frames (" << to_render << " to render, " << num_frames - to_render
       << " already written), " << W << "x" << H << ", " << mesh.triangle_count() << " triangles, " << threads
