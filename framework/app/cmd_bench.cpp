@@ -15,7 +15,6 @@
 #include "commands.h"
 #include "common_flags.h"
 #include "result_fields.h"
-#include "common_flags.h"
 
 namespace c3reg_app {
 
@@ -123,8 +122,9 @@ void add_bench_commands(CLI::App& app, Action* action) {
       }
       std::size_t active = std::count(rays.active.begin(), rays.active.end(), 1);
       double e = median(eval_ms), rm = median(render_ms);
+      const std::string machine = c3reg::machine_summary();  // reads /proc: once
       ResultFields out;
-      out.text("machine", c3reg::machine_summary());
+      out.text("machine", machine);
       out.text("mesh", a->mesh);
       out.count("width_px", camera->width_px());
       out.count("height_px", camera->height_px());
@@ -138,7 +138,7 @@ void add_bench_commands(CLI::App& app, Action* action) {
       out.number("bvh_build_ms", build_ms, 1);
       if (!a->json) {
         std::printf("machine: %s\nmesh: %s (%zu triangles), BVH build %.1f ms\nimage: %dx%d (scale %g), %zu rays\n",
-                    c3reg::machine_summary().c_str(), a->mesh.c_str(), mesh.triangle_count(), build_ms,
+                    machine.c_str(), a->mesh.c_str(), mesh.triangle_count(), build_ms,
                     camera->width_px(), camera->height_px(), a->scale, active);
         std::printf("keyframe_eval_ms: %.3f\nrender_ms: %.3f\nrays_per_second: %.3g\nrepetitions: %d (medians)\n", e, rm,
                     active / (rm / 1000.0), a->repetitions);

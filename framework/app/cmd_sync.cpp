@@ -138,11 +138,11 @@ void add_sync_command(CLI::App& app, Action* action) {
       std::vector<std::string> warnings;
       if (r.peak_at_range_edge)
         warnings.push_back("the peak is at the end of the searched range; the true offset may lie outside it");
-      if (r.peak_correlation < 0.5)
+      const bool low_peak = r.peak_correlation < 0.5;
+      if (low_peak)
         warnings.push_back("the peak correlation is low; check the plot before trusting the offset");
       // With --json, stdout holds the one object; what a person reads goes to stderr.
-      std::FILE* notes = args->json ? stderr : stdout;
-      std::ostream& notes_stream = args->json ? std::cerr : std::cout;
+      std::ostream& notes = args->json ? std::cerr : std::cout;
       if (!args->json) {
         std::printf("c3reg sync: %d frames, optical flow at %dx%d px, %zu offsets in [%.6f, %.6f] s\n", r.frames_used,
                     r.flow_width_px, r.flow_height_px, r.curve_offset_s.size(), r.searched_min_s, r.searched_max_s);
@@ -151,18 +151,17 @@ void add_sync_command(CLI::App& app, Action* action) {
         std::printf("was: %.9f s (change %+.6f s = %+.3f frames)\n", run.sequence.pose_start_time_s, change_s,
                     change_s * run.sequence.frame_rate_hz);
       }
-      for (const auto& w : warnings) std::fprintf(notes, "warning: %s\n", w.c_str());
-      std::fflush(notes);
+      for (const auto& w : warnings) notes << "warning: " << w << "\n";
 
       if (!plot_path.empty()) {
         c3reg::write_image(plot_path, sync_plot(r, options.detrend));
-        notes_stream << "wrote " << plot_path << "\n";
+        notes << "wrote " << plot_path << "\n";
       }
       if (!args->no_write) {
         c3reg::update_sequence_config(config, c3reg::SequenceValue::PoseStartTime, {r.time_offset_s});
-        notes_stream << "wrote " << config.path() << " (sequence.pose_start_time_s)\n";
+        notes << "wrote " << config.path() << " (sequence.pose_start_time_s)\n";
       }
-      notes_stream << std::flush;
+      notes << std::flush;
       if (args->json) {
         ResultFields out;
         out.number("time_offset_s", r.time_offset_s, 9);
@@ -177,7 +176,7 @@ void add_sync_command(CLI::App& app, Action* action) {
         out.number("searched_min_s", r.searched_min_s, 6);
         out.number("searched_max_s", r.searched_max_s, 6);
         out.flag("peak_at_range_edge", r.peak_at_range_edge);
-        out.flag("low_peak_correlation", r.peak_correlation < 0.5);
+        out.flag("low_peak_correlation", low_peak);
         out.text("plot", plot_path);
         out.text("config_written", args->no_write ? "" : config.path());
         out.number("time_s", seconds, 2);

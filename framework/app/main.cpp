@@ -57,7 +57,7 @@ int main(int argc, char** argv) {
     return c3reg_app::report_parse_error(app, e, std::vector<std::string>(argv + 1, argv + argc));
   }
   try {
-    return action ? action() : 0;
+    return action ? action() : c3reg_app::kExitOk;
   } catch (const c3reg::Error& e) {
     std::cerr << "c3reg: error: " << e.what() << "\n";
     return c3reg_app::kExitError;

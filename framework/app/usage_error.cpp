@@ -9,11 +9,17 @@
 namespace c3reg_app {
 namespace {
 
+// "synth phantom" (empty for the root), the words a user types after the program's name.
+std::string subcommand_path(const CLI::App* cmd) {
+  std::string path;
+  for (; cmd && cmd->get_parent(); cmd = cmd->get_parent()) path = cmd->get_name() + (path.empty() ? "" : " ") + path;
+  return path;
+}
+
 // "c3reg synth phantom": the root's own name is argv[0], which is not what a user types.
 std::string command_path(const CLI::App* cmd) {
-  std::string path;
-  for (; cmd && cmd->get_parent(); cmd = cmd->get_parent()) path = " " + cmd->get_name() + path;
-  return "c3reg" + path;
+  const std::string sub = subcommand_path(cmd);
+  return sub.empty() ? "c3reg" : "c3reg " + sub;
 }
 
 bool is_number(const std::string& s) {
@@ -31,9 +37,13 @@ std::vector<std::string> option_names(const CLI::App* cmd) {
   return names;
 }
 
+std::vector<const CLI::App*> subcommands_of(const CLI::App* cmd) {
+  return cmd->get_subcommands([](const CLI::App*) { return true; });
+}
+
 std::vector<std::string> subcommand_names(const CLI::App* cmd) {
   std::vector<std::string> names;
-  for (const CLI::App* sub : cmd->get_subcommands([](const CLI::App*) { return true; })) names.push_back(sub->get_name());
+  for (const CLI::App* sub : subcommands_of(cmd)) names.push_back(sub->get_name());
   return names;
 }
 
@@ -65,14 +75,14 @@ std::string usage_error_message(const CLI::App& app, const CLI::ParseError& erro
       }
       continue;
     }
-    const std::vector<std::string> subs = subcommand_names(cmd);
+    const std::vector<const CLI::App*> subs = subcommands_of(cmd);
     if (subs.empty()) continue;
     const CLI::App* sub = nullptr;
-    for (const CLI::App* c : cmd->get_subcommands([](const CLI::App*) { return true; }))
+    for (const CLI::App* c : subs)
       if (c->check_name(word)) sub = c;
     if (sub == nullptr) {
-      const std::string within = cmd == &app ? "" : command_path(cmd).substr(6) + " ";
-      return "unknown command '" + within + word + "'" + suggestion(word, subs, within) + "; see '" +
+      const std::string within = cmd == &app ? "" : subcommand_path(cmd) + " ";
+      return "unknown command '" + within + word + "'" + suggestion(word, subcommand_names(cmd), within) + "; see '" +
              command_path(cmd) + " --help' for its commands";
     }
     cmd = sub;
