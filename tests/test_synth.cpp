@@ -14,6 +14,7 @@
 
 #include "c3reg/error.h"
 #include "c3reg/mesh.h"
+#include "c3reg/stage_schedule.h"
 #include "c3reg/synth/centerline.h"
 #include "c3reg/synth/phantom.h"
 #include "c3reg/synth/sequence.h"
@@ -400,7 +401,7 @@ TEST_CASE("trajectory: refuses times that leave the centreline and mismatched ra
 }
 
 TEST_CASE("sequence config: stage images about 169, 338 and 675 px wide whatever the resolution", "[synth]") {
-  using c3reg::synth::stage_scales_for_width;
+  using c3reg::stage_scales_for_width;
   CHECK(stage_scales_for_width(1350) == std::vector<double>{0.125, 0.25, 0.5});  // the paper's recordings
   CHECK(stage_scales_for_width(675) == std::vector<double>{0.25, 0.5, 1.0});
   const std::vector<double> quarter = stage_scales_for_width(338);  // 337.5 / 338 is within 5 % of 1

@@ -111,8 +111,8 @@ void add_synth_commands(CLI::App& app, Action* action) {
       if (!video->empty()) {
         c3reg::SequenceSettings frames;
         frames.dir = sa->out_dir;
-        frames.rgb_folder = "rgb";
-        frames.rgb_pattern = "%04d.png";
+        frames.rgb_folder = c3reg::synth::kSynthRgbFolder;
+        frames.rgb_pattern = c3reg::synth::kSynthRgbPattern;
         frames.num_frames = sa->frames;
         c3reg::write_video(*video, *c3reg::open_frame_source(frames), sa->frame_rate_hz, sa->overwrite);
         std::cout << "wrote " << *video << ": " << sa->frames << " frames at " << c3reg::number_text(sa->frame_rate_hz)

@@ -16,6 +16,7 @@
 #include "c3reg/config.h"
 #include "c3reg/camera_model.h"
 #include "c3reg/error.h"
+#include "c3reg/frame_pattern.h"
 #include "c3reg/hand_eye.h"
 #include "c3reg/image_io.h"
 #include "c3reg/machine.h"
@@ -24,6 +25,7 @@
 #include "c3reg/pose_log.h"
 #include "c3reg/ray_table.h"
 #include "c3reg/renderer.h"
+#include "c3reg/stage_schedule.h"
 #include "c3reg/synth/centerline.h"
 #include "c3reg/synth/phantom.h"
 #include "c3reg/transform.h"
@@ -135,9 +137,17 @@ std::vector<Eigen::Vector3d> trim_to_mesh(const std::vector<Eigen::Vector3d>& li
 
 }  // namespace
 
-cv::Size synthetic_frame_size(const Registry& registry, double image_scale) {
+// The registry's omni camera at image_scale, and (camera_yaml) the config section that makes it.
+std::unique_ptr<CameraModel> synthetic_camera(const Registry& registry, double image_scale,
+                                              YAML::Node* camera_yaml = nullptr) {
   const ComponentInfo& omni = registry.require(ComponentKind::Camera, "omni");
-  const auto camera = registry.create<CameraModel>("omni", default_params(omni, scaled_omni_camera(omni, image_scale)));
+  const YAML::Node yaml = scaled_omni_camera(omni, image_scale);
+  if (camera_yaml) *camera_yaml = yaml;
+  return registry.create<CameraModel>("omni", default_params(omni, yaml));
+}
+
+cv::Size synthetic_frame_size(const Registry& registry, double image_scale) {
+  const auto camera = synthetic_camera(registry, image_scale);
   return cv::Size(camera->width_px(), camera->height_px());
 }
 
@@ -217,9 +227,8 @@ void synthesize_sequence(const SequenceSynthSettings& s, const Registry& registr
   }
   write_pose_log(join_path(dir, "pose.txt"), pose_times, robot_poses);
 
-  const ComponentInfo& omni = registry.require(ComponentKind::Camera, "omni");
-  YAML::Node camera_yaml = scaled_omni_camera(omni, s.image_scale);
-  auto camera = registry.create<CameraModel>("omni", default_params(omni, camera_yaml));
+  YAML::Node camera_yaml;
+  const auto camera = synthetic_camera(registry, s.image_scale, &camera_yaml);
   const ComponentInfo& embree = registry.require(ComponentKind::Renderer, "embree");
   auto renderer = registry.create<Renderer>("embree", default_params(embree));
   renderer->set_mesh(mesh);
@@ -227,7 +236,7 @@ void synthesize_sequence(const SequenceSynthSettings& s, const Registry& registr
   cv::Mat mask = scope_mask(w, h);
   write_image(join_path(dir, "mask.png"), mask);
   RayTable rays = make_ray_table(*camera, mask);
-  make_dirs(join_path(dir, "rgb"));
+  make_dirs(join_path(dir, kSynthRgbFolder));
   make_dirs(join_path(dir, "depth"));
   Appearance appearance;
   appearance.texture = s.texture;
@@ -263,9 +272,8 @@ void synthesize_sequence(const SequenceSynthSettings& s, const Registry& registr
           seen_sum_model_mm += Eigen::Vector3d(p[0], p[1], p[2]);
           seen_count += 1;
         }
-    char name[32];
-    std::snprintf(name, sizeof name, "%04d.png", f);
-    write_image(join_path(join_path(dir, "rgb"), name), rgb);
+    const std::string name = frame_name(kSynthRgbPattern, f);  // the depth file's name too
+    write_image(join_path(join_path(dir, kSynthRgbFolder), name), rgb);
 
     // Target depth as a network would predict it: a per-frame scale error, a smooth distortion, noise, and the
     // smoothness of a generator's output; "far" where nothing was hit.
@@ -299,8 +307,8 @@ void synthesize_sequence(const SequenceSynthSettings& s, const Registry& registr
   YAML::Node config;
   YAML::Node seq;
   seq["mesh"] = s.mesh_path[0] == '/' ? s.mesh_path : std::string(std::filesystem::absolute(s.mesh_path).lexically_normal());
-  seq["rgb_folder"] = "rgb";
-  seq["rgb_pattern"] = "%04d.png";
+  seq["rgb_folder"] = kSynthRgbFolder;
+  seq["rgb_pattern"] = kSynthRgbPattern;
   seq["mask"] = "mask.png";
   seq["pose_log"] = "pose.txt";
   seq["frame_rate_hz"] = s.frame_rate_hz;

@@ -11,7 +11,6 @@
 #include <opencv2/core.hpp>
 
 #include "c3reg/plugin.h"
-#include "c3reg/stage_schedule.h"
 #include "c3reg/synth/trajectory.h"
 
 namespace c3reg::synth {
@@ -61,7 +60,8 @@ TrajectoryType trajectory_from_name(const std::string& name);
 // The size of the frames synthesize_sequence writes at `image_scale` (the registry's omni camera, scaled).
 cv::Size synthetic_frame_size(const Registry& registry, double image_scale);
 
-// The scales a synthetic sequence's config gets for its width: the measured schedule's (stage_schedule.h).
-using c3reg::stage_scales_for_width;
+// Where in out_dir synthesize_sequence writes the video frames (its config's sequence.rgb_folder and rgb_pattern).
+constexpr const char* kSynthRgbFolder = "rgb";
+constexpr const char* kSynthRgbPattern = "%04d.png";
 
 }  // namespace c3reg::synth
