@@ -39,7 +39,16 @@ Eigen::Isometry3d read_transform_file(const std::string& path, const std::string
 
 Eigen::Isometry3d read_transform_file(const std::string& path, const std::vector<std::string>& keys,
                                       std::string* found_key) {
-  const YAML::Node root = load_yaml_file(path, "file");
+  return transform_in_yaml(load_yaml_file(path, "file"), path, keys, found_key);
+}
+
+Eigen::Isometry3d transform_in_yaml(const YAML::Node& root, const std::string& path, const std::string& key) {
+  std::string found;
+  return transform_in_yaml(root, path, std::vector<std::string>{key}, &found);
+}
+
+Eigen::Isometry3d transform_in_yaml(const YAML::Node& root, const std::string& path,
+                                    const std::vector<std::string>& keys, std::string* found_key) {
   // yaml-cpp's operator[] throws on a scalar, with a message that names neither the file nor what belongs there.
   if (!root.IsMap())
     fail(path + ": expected a mapping with " + keys.front() + ": {matrix_row_major: [16 values]} at the top level");

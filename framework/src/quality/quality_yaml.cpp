@@ -12,7 +12,7 @@ namespace {
 
 YAML::Node per_parameter(const TransformParams& v) {
   YAML::Node n;
-  for (int i = 0; i < 6; ++i) n[std::string(transform_param_name(i)) + (i < 3 ? "_deg" : "_mm")] = transform_param_display(i, v[i]);
+  for (int i = 0; i < 6; ++i) n[transform_param_key(i)] = transform_param_display(i, v[i]);
   return n;
 }
 
@@ -75,7 +75,7 @@ bool read_reported_uncertainty(const YAML::Node& result, const std::string& path
     if (pivot.size() != 3) fail(path + ": uncertainty.pivot_model_mm must hold 3 numbers");
     out->pivot_model_mm = Eigen::Vector3d(pivot[0], pivot[1], pivot[2]);
     for (int i = 0; i < 6; ++i) {
-      const std::string key = std::string(transform_param_name(i)) + (i < 3 ? "_deg" : "_mm");
+      const std::string key = transform_param_key(i);
       const double v = u["sigma"][key].as<double>();
       out->sigma[i] = i < 3 ? v * M_PI / 180 : v;
     }

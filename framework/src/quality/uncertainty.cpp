@@ -306,6 +306,10 @@ const char* transform_param_name(int i) {
   return names[i];
 }
 
+const char* transform_param_unit(int i) { return i < 3 ? "deg" : "mm"; }
+
+std::string transform_param_key(int i) { return std::string(transform_param_name(i)) + "_" + transform_param_unit(i); }
+
 double transform_param_display(int i, double v) { return i < 3 ? v * 180.0 / M_PI : v; }
 
 }  // namespace c3reg

@@ -7,6 +7,7 @@
 
 #include "c3reg/chart.h"
 #include "c3reg/error.h"
+#include "../chart_style.h"
 
 namespace c3reg::report {
 
@@ -19,22 +20,26 @@ double round_up(double max_value) {
   return chart::nice_ticks(0, max_value, 6).back();
 }
 
-// The BGR colour of flow (du, dv) at full scale max_px: hue = direction, saturation = magnitude.
-cv::Vec3b flow_colour(double du, double dv, double max_px) {
+// The HSV colour of flow (du, dv) at full scale max_px, as OpenCV's 8-bit HSV holds it: hue = direction,
+// saturation = magnitude, value = 255. Images of it are turned into BGR by one cvtColor.
+cv::Vec3b flow_hsv(double du, double dv, double max_px) {
   const double magnitude = std::min(1.0, std::hypot(du, dv) / max_px);
   double angle = std::atan2(dv, du);  // -pi..pi
   if (angle < 0) angle += 2 * kPi;
-  cv::Mat hsv(1, 1, CV_8UC3, cv::Scalar(angle / (2 * kPi) * 180.0, magnitude * 255.0, 255)), bgr;
-  cv::cvtColor(hsv, bgr, cv::COLOR_HSV2BGR);
-  return bgr.at<cv::Vec3b>(0, 0);
+  return cv::Vec3b(cv::saturate_cast<uint8_t>(angle / (2 * kPi) * 180.0), cv::saturate_cast<uint8_t>(magnitude * 255.0),
+                   255);
 }
 
-void put_text(cv::Mat* image, const std::string& text, cv::Point origin, double scale, int align = 0) {
-  int baseline = 0;
-  const cv::Size size = cv::getTextSize(text, cv::FONT_HERSHEY_SIMPLEX, scale, 1, &baseline);
-  if (align == 1) origin.x -= size.width / 2;   // centred
-  if (align == 2) origin.x -= size.width;       // right-aligned
-  cv::putText(*image, text, origin, cv::FONT_HERSHEY_SIMPLEX, scale, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+cv::Mat hsv_to_bgr(const cv::Mat& hsv) {
+  cv::Mat bgr;
+  cv::cvtColor(hsv, bgr, cv::COLOR_HSV2BGR);
+  return bgr;
+}
+
+// A black label, the charts' font, horizontally aligned at `at`, whose baseline is at.y.
+void put_text(cv::Mat* image, const std::string& text, cv::Point at, double scale,
+              chart::Align horizontal = chart::Align::kStart) {
+  chart::put_text(*image, text, at, horizontal, chart::Align::kEnd, chart::kTextFont, scale, cv::Scalar(0, 0, 0));
 }
 
 void require_type(const cv::Mat& m, int type, const char* what) {
@@ -86,9 +91,9 @@ cv::Mat depth_scale_bar(double max_mm, int width_px) {
     if (t > max_mm + 1e-9) break;
     const int x = margin + static_cast<int>(std::lround(t / max_mm * (bar_width - 1)));
     cv::line(out, cv::Point(x, bar_top + bar_height), cv::Point(x, bar_top + bar_height + 5), cv::Scalar(0, 0, 0));
-    put_text(&out, chart::tick_label(t, step), cv::Point(x, bar_top + bar_height + 20), 0.45, 1);
+    put_text(&out, chart::tick_label(t, step), cv::Point(x, bar_top + bar_height + 20), 0.45, chart::Align::kCentre);
   }
-  put_text(&out, "depth along the camera's z axis (mm)", cv::Point(width_px / 2, 74), 0.45, 1);
+  put_text(&out, "depth along the camera's z axis (mm)", cv::Point(width_px / 2, 74), 0.45, chart::Align::kCentre);
   return out;
 }
 
@@ -120,33 +125,34 @@ double flow_preview_range_px(const cv::Mat& flow_px) {
 
 cv::Mat flow_preview(const cv::Mat& flow_px, double max_px) {
   require_type(flow_px, CV_32FC2, "the flow preview's input");
-  cv::Mat out(flow_px.size(), CV_8UC3, cv::Scalar(0, 0, 0));
-  for (int v = 0; v < out.rows; ++v)
-    for (int u = 0; u < out.cols; ++u) {
+  cv::Mat hsv(flow_px.size(), CV_8UC3, cv::Scalar(0, 0, 0));  // value 0: black where there is no flow
+  for (int v = 0; v < hsv.rows; ++v)
+    for (int u = 0; u < hsv.cols; ++u) {
       const cv::Vec2f f = flow_px.at<cv::Vec2f>(v, u);
-      if (std::isfinite(f[0]) && std::isfinite(f[1])) out.at<cv::Vec3b>(v, u) = flow_colour(f[0], f[1], max_px);
+      if (std::isfinite(f[0]) && std::isfinite(f[1])) hsv.at<cv::Vec3b>(v, u) = flow_hsv(f[0], f[1], max_px);
     }
-  return out;
+  return hsv_to_bgr(hsv);
 }
 
 cv::Mat flow_wheel(double max_px, int size_px) {
-  cv::Mat out(size_px, size_px, CV_8UC3, cv::Scalar(255, 255, 255));
+  cv::Mat hsv(size_px, size_px, CV_8UC3, cv::Scalar(0, 0, 255));  // saturation 0, value 255: white
   const int margin = 36;
   const double radius = (size_px - 2 * margin) / 2.0, centre = size_px / 2.0;
   for (int v = 0; v < size_px; ++v)
     for (int u = 0; u < size_px; ++u) {
       const double du = (u - centre) / radius * max_px, dv = (v - centre) / radius * max_px;
-      if (std::hypot(du, dv) <= max_px) out.at<cv::Vec3b>(v, u) = flow_colour(du, dv, max_px);
+      if (std::hypot(du, dv) <= max_px) hsv.at<cv::Vec3b>(v, u) = flow_hsv(du, dv, max_px);
     }
+  cv::Mat out = hsv_to_bgr(hsv);
   // Axes through the centre, labelled in px: du to the right, dv down (image rows grow downwards).
   const cv::Scalar black(0, 0, 0);
   const int c = static_cast<int>(centre), lo = margin - 6, hi = size_px - margin + 6;
   cv::line(out, cv::Point(lo, c), cv::Point(hi, c), black);
   cv::line(out, cv::Point(c, lo), cv::Point(c, hi), black);
   const std::string m = chart::tick_label(max_px, max_px);
-  put_text(&out, "-" + m, cv::Point(margin, c - 6), 0.4, 1);
-  put_text(&out, "+" + m, cv::Point(size_px - margin, c - 6), 0.4, 1);
-  put_text(&out, "du (px)", cv::Point(size_px - 4, c + 18), 0.4, 2);
+  put_text(&out, "-" + m, cv::Point(margin, c - 6), 0.4, chart::Align::kCentre);
+  put_text(&out, "+" + m, cv::Point(size_px - margin, c - 6), 0.4, chart::Align::kCentre);
+  put_text(&out, "du (px)", cv::Point(size_px - 4, c + 18), 0.4, chart::Align::kEnd);
   put_text(&out, "-" + m, cv::Point(c + 4, margin - 10), 0.4);
   put_text(&out, "+" + m + "  dv (px)", cv::Point(c + 4, size_px - margin + 22), 0.4);
   return out;

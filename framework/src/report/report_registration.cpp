@@ -24,8 +24,6 @@ namespace {
 
 constexpr int kOverlayDisplayScale = 4;  // the last stage's overlays are small (85x68 px at scale 0.25)
 
-const char* const kSigmaKeys[6] = {"alpha_deg", "beta_deg", "gamma_deg", "tx_mm", "ty_mm", "tz_mm"};
-
 void verdict_section(HtmlWriter* page, const YAML::Node& result, const std::string& file) {
   page->element("h2", "Verdict");
   const YAML::Node verdict = result["verdict"];
@@ -81,12 +79,12 @@ void transform_section(HtmlWriter* page, const YAML::Node& result, const std::st
   page->element("p", "final_transform: T_world_model (the mesh's frame into the world), mm; rotation part "
                      "dimensionless. Values as written in result.yaml.");
   matrix_table(page, child(result, {"final_transform", "matrix_row_major"}), file, "final_transform");
-  const Eigen::Isometry3d T_final = read_transform_file(file, "final_transform");
+  const Eigen::Isometry3d T_final = transform_in_yaml(result, file, "final_transform");
   if (!result["initial_transform"]) {
     page->note("result.yaml has no initial_transform: how far the registration moved is not known.");
     return;
   }
-  const Eigen::Isometry3d T_initial = read_transform_file(file, "initial_transform");
+  const Eigen::Isometry3d T_initial = transform_in_yaml(result, file, "initial_transform");
   auto params_row = [&](const char* name, const Eigen::Isometry3d& T) {
     const TransformParams p = params_from_transform(T);
     std::vector<std::string> row = {name};
@@ -107,7 +105,7 @@ void transform_section(HtmlWriter* page, const YAML::Node& result, const std::st
     const TransformParams d = pivot_params_error(T_final, T_initial, pivot);
     for (int i = 0; i < 6; ++i)
       rows.push_back({std::string(transform_param_name(i)) + " about the pivot",
-                      number_text(transform_param_display(i, d[i]), 4), i < 3 ? "deg" : "mm"});
+                      number_text(transform_param_display(i, d[i]), 4), transform_param_unit(i)});
     rows.push_back({"displacement of the pivot point", number_text((T_final * pivot - T_initial * pivot).norm(), 4),
                     "mm"});
   }
@@ -174,8 +172,8 @@ void uncertainty_section(HtmlWriter* page, const YAML::Node& result, const std::
     if (u[part]) header.push_back(part);
   std::vector<std::vector<std::string>> rows;
   for (int i = 0; i < 6; ++i) {
-    const std::string key = kSigmaKeys[i];
-    std::vector<std::string> row = {transform_param_name(i), i < 3 ? "deg" : "mm",
+    const std::string key = transform_param_key(i);
+    std::vector<std::string> row = {transform_param_name(i), transform_param_unit(i),
                                     number_cell(u["sigma"][key], file, "uncertainty.sigma." + key)};
     for (const char* part : parts)
       if (u[part]) row.push_back(number_cell(u[part][key], file, std::string("uncertainty.") + part + "." + key));

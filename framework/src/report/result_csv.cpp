@@ -75,7 +75,6 @@ cv::Mat convergence_chart(const std::vector<GenerationRow>& rows, const std::str
   std::map<int, int> series_of_stage;
   long total = 0, previous = 0;
   int previous_stage = -1;
-  std::vector<int> stage_of_row;
   for (const auto& r : rows) {
     if (r.stage != previous_stage || r.evaluations < previous) previous = 0;
     total += r.evaluations - previous;

@@ -82,6 +82,10 @@ void jackknife_from_losses(const std::vector<std::vector<double>>& full,
 double vertex_displacement_sigma_mm(const Mesh& mesh, const Eigen::Vector3d& pivot_model_mm, const Matrix6d& covariance);
 
 // The six parameter names of TransformParams and their display units, for reports.
+// Parameter i's display unit ("deg" for the angles, "mm"), and its key in result.yaml's per-parameter maps
+// ("alpha_deg", ..., "tz_mm").
+const char* transform_param_unit(int i);
+std::string transform_param_key(int i);
 const char* transform_param_name(int i);          // alpha, beta, gamma, tx, ty, tz
 double transform_param_display(int i, double v);  // rad → deg for the angles, mm as is
 
