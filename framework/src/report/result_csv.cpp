@@ -2,6 +2,7 @@
 #include "c3reg/report/result_csv.h"
 
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <map>
 
@@ -24,8 +25,20 @@ void read_csv(const std::string& path, const std::string& kind, const std::strin
     if (!first.empty() && first.back() == '\r') first.pop_back();
     if (first != header) throw Error(path + ":1: expected the header '" + header + "', found '" + first + "'");
   }
-  read_number_lines(path, kind, count, header, on_row,
-                    [](int line, const std::vector<std::string>&) { return line == 1; });
+  // Rows are parsed here rather than by read_number_lines, which refuses inf and nan: a candidate that rendered no
+  // edges scores inf, and frame_scores.csv writes it so (its frame is the one the report must show as suspect).
+  read_number_lines(path, kind, count, header, on_row, [&](int line, const std::vector<std::string>& tokens) {
+    if (line == 1) return true;
+    if (static_cast<int>(tokens.size()) != count) return false;  // read_number_lines names the count
+    std::vector<double> values(count);
+    for (int k = 0; k < count; ++k) {
+      char* end = nullptr;
+      values[k] = std::strtod(tokens[k].c_str(), &end);
+      if (tokens[k].empty() || end != tokens[k].c_str() + tokens[k].size()) return false;  // and a bad value
+    }
+    on_row(line, values);
+    return true;
+  });
 }
 
 int whole(double v, const std::string& path, int line, const char* what) {
