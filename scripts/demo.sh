@@ -61,7 +61,7 @@ describe() {
     rendergt/NNNN_depth.tiff) echo "per frame: z-depth, 16-bit TIFF (C3VD's scale)" ;;
     rendergt/NNNN_normals.tiff) echo "per frame: surface normals in the camera frame, 16-bit TIFF" ;;
     rendergt/NNNN_flow.tiff) echo "per frame after the first: optical flow from the frame before, 16-bit TIFF" ;;
-    rendergt/NNNN_occlusion.png) echo "per frame: what the next frame does not see" ;;
+    rendergt/NNNN_occlusion.png) echo "per frame: 255 where the surface hides another part of the mesh within 100 mm" ;;
     rendergt/NNNN_diffuse.png) echo "per frame: a Lambertian render with the light at the camera" ;;
     rendergt/pose.txt) echo "the camera pose of every frame in the model's frame (C3VD's pose file)" ;;
     rendergt/rendergt.yaml) echo "what was rendered from which inputs (fingerprints, for a resume), version, machine" ;;
