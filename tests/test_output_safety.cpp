@@ -148,6 +148,31 @@ TEST_CASE("stale staging folders of ended processes are removed, and only those"
   CHECK_FALSE(c3reg::is_c3reg_temp_name("out.tmp-12-0"));
 }
 
+TEST_CASE("on a shared folder, another machine's temporaries are kept whatever their PID", "[output_safety]") {
+  // A cluster's sweep folder: a PID of another node says nothing about a process here, so its staging is left.
+  c3reg_test::TempDir dir("stale_hosts");
+  char host[256] = {0};
+  REQUIRE(gethostname(host, sizeof host - 1) == 0);
+  const long dead = dead_pid();
+  const std::string other = dir / (".c3reg-stage-" + std::to_string(dead) + "-0@another-node");
+  const std::string other_file = dir / (".c3reg-tmp-" + std::to_string(dead) + "-1@another-node");
+  const std::string here = dir / (".c3reg-stage-" + std::to_string(dead) + "-2@" + host);
+  for (const auto& d : {other, here}) {
+    fs::create_directories(d);
+    c3reg::write_output_marker(d);
+  }
+  c3reg_test::write_file(other_file, "a frame another node is writing");
+  CHECK(c3reg::is_c3reg_temp_name(".c3reg-stage-12-0@node7.cluster"));
+  CHECK_FALSE(c3reg::is_c3reg_temp_name(".c3reg-stage-12-0@"));
+
+  c3reg::StagedDir s(dir / "new", false);  // cleans its parent
+  CHECK(fs::exists(other));
+  CHECK(fs::exists(other_file));
+  CHECK_FALSE(fs::exists(here));
+  // The names this process makes carry its host.
+  CHECK(c3reg::staging_dir_name(dir.path()).find(std::string("@") + host) != std::string::npos);
+}
+
 TEST_CASE("an output may not be or contain an input", "[output_safety]") {
   c3reg_test::TempDir dir("inputs");
   fs::create_directories(dir / "seq/rgb");

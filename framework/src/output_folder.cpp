@@ -20,22 +20,46 @@ namespace {
 
 constexpr const char* kTempPrefixes[] = {".c3reg-tmp-", ".c3reg-stage-", ".c3reg-old-"};
 
-std::string hidden_name(const std::string& dir, const char* prefix) {
-  static std::atomic<int> counter{0};
-  return (fs::path(dir.empty() ? "." : dir) / (prefix + std::to_string(getpid()) + "-" + std::to_string(counter++))).string();
+// This machine's name, in every temporary's name: on a filesystem that several machines share (a cluster's sweep
+// folder) a PID says nothing about a process of another machine, so only this machine's leftovers are judged.
+const std::string& this_host() {
+  static const std::string host = [] {
+    char name[256] = {0};
+    if (gethostname(name, sizeof name - 1) != 0 || !name[0]) return std::string("localhost");
+    std::string h(name);
+    for (char& c : h)
+      if (c == '/' || c == '@') c = '_';
+    return h;
+  }();
+  return host;
 }
 
-// The PID in a temporary's name, or 0 when the name is not one of c3reg's.
-long pid_of_temp_name(const std::string& name) {
+std::string hidden_name(const std::string& dir, const char* prefix) {
+  static std::atomic<int> counter{0};
+  return (fs::path(dir.empty() ? "." : dir) /
+          (prefix + std::to_string(getpid()) + "-" + std::to_string(counter++) + "@" + this_host()))
+      .string();
+}
+
+// The PID in a temporary's name, or 0 when the name is not one of c3reg's: PREFIX PID-N@HOST, or PREFIX PID-N as
+// earlier versions wrote it (taken as this machine's). *host is the name's host ("" without one).
+long pid_of_temp_name(const std::string& name, std::string* host = nullptr) {
   for (const char* prefix : kTempPrefixes) {
     const std::size_t n = std::strlen(prefix);
     if (name.compare(0, n, prefix) != 0) continue;
     char* end = nullptr;
     const long pid = std::strtol(name.c_str() + n, &end, 10);
-    if (pid > 0 && end && *end == '-' && end[1] != '\0') {
+    if (pid > 0 && end && *end == '-' && end[1] >= '0' && end[1] <= '9') {
       char* end2 = nullptr;
       std::strtol(end + 1, &end2, 10);
-      if (end2 && *end2 == '\0') return pid;
+      if (end2 && *end2 == '\0') {
+        if (host) host->clear();
+        return pid;
+      }
+      if (end2 && *end2 == '@' && end2[1] != '\0') {
+        if (host) *host = end2 + 1;
+        return pid;
+      }
     }
   }
   return 0;
@@ -119,8 +143,9 @@ int remove_stale_temporaries(const std::string& dir) noexcept {
   fs::directory_iterator it(dir.empty() ? "." : dir, ec), end;
   for (; !ec && it != end; it.increment(ec)) {
     const std::string name = it->path().filename().string();
-    const long pid = pid_of_temp_name(name);
-    if (pid == 0 || !process_gone(pid)) continue;
+    std::string host;
+    const long pid = pid_of_temp_name(name, &host);
+    if (pid == 0 || (!host.empty() && host != this_host()) || !process_gone(pid)) continue;
     std::error_code e2;
     const fs::file_status st = it->symlink_status(e2);
     const bool stale_file = name.compare(0, 11, kTempPrefixes[0]) == 0 && fs::is_regular_file(st);

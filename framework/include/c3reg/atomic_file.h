@@ -10,7 +10,7 @@ namespace c3reg {
 
 class AtomicFile {
  public:
-  explicit AtomicFile(std::string path);  // opens DIR/.c3reg-tmp-<pid>-<n> for writing (Error naming PATH if not)
+  explicit AtomicFile(std::string path);  // opens DIR/.c3reg-tmp-<pid>-<n>@<host> for writing (Error naming PATH if not)
   ~AtomicFile();                          // removes the temporary file unless commit() succeeded
   AtomicFile(const AtomicFile&) = delete;
   AtomicFile& operator=(const AtomicFile&) = delete;
@@ -25,7 +25,7 @@ class AtomicFile {
   int slot_ = -1;
 };
 
-// A fresh output folder built as PARENT/.c3reg-stage-<pid>-<n> (holding the output marker from the start) and renamed
+// A fresh output folder built as PARENT/.c3reg-stage-<pid>-<n>@<host> (holding the output marker from the start) and renamed
 // to DIR at commit(). If DIR exists and `replace` is false the constructor refuses (so an earlier result is never
 // lost); with `replace` it refuses a file or a folder c3reg did not write (check_output_folder_replaceable), and the
 // old folder is removed only after the new one is complete. Staging folders of killed runs in PARENT are removed.

@@ -30,9 +30,9 @@ void check_output_folder_replaceable(const std::string& out, bool overwrite);
 void check_output_file_replaceable(const std::string& out, bool overwrite, const std::vector<std::string>& inputs);
 
 // Hidden names of c3reg's own temporary files and folders in `dir` (PID: this process's id, N: a counter).
-std::string temp_file_name(const std::string& dir);    // dir/.c3reg-tmp-PID-N
-std::string staging_dir_name(const std::string& dir);  // dir/.c3reg-stage-PID-N
-std::string retired_dir_name(const std::string& dir);  // dir/.c3reg-old-PID-N (a replaced folder, before removal)
+std::string temp_file_name(const std::string& dir);    // dir/.c3reg-tmp-PID-N@HOST
+std::string staging_dir_name(const std::string& dir);  // dir/.c3reg-stage-PID-N@HOST
+std::string retired_dir_name(const std::string& dir);  // dir/.c3reg-old-PID-N@HOST (a replaced folder, before removal)
 bool is_c3reg_temp_name(const std::string& file_name);  // one of the three above (the name only)
 
 // Removes from `dir` the temporary files and staging folders (only those holding the marker) left by c3reg
