@@ -249,3 +249,23 @@ TEST_CASE("sweep: an output folder that is not this sweep's is refused, and left
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.output, Catch::Contains("holds the sweep 'table3_losses'"));
 }
+
+TEST_CASE("sweep: --plugin-path reaches every registration it starts", "[sweep]") {
+  // The loss lives in a plugin folder named only on the sweep's command line; each run is a child `c3reg register`,
+  // which must be given the folder too (it was not, and every run failed with "unknown loss").
+  c3reg_test::TempDir dir("sweep_plugin_path");
+  const std::string plugins = std::string(C3REG_BINARY_DIR) + "/test_plugins/good";
+  c3reg_test::write_file(dir / "s.yaml", "name: s\nsequences: [" + c3reg_test::small_sequence_dir() + R"(/config.yaml]
+set:
+  loss: test_extra_loss
+  registration.scales: [0.5]
+  registration.write_overlays: false
+  optimizer: {plugin: cmaes, population: 8, max_generations: 2}
+)");
+  const auto r = c3reg_test::run_c3reg("sweep " + (dir / "s.yaml") + " --out " + (dir / "out") + " --plugin-path " + plugins);
+  INFO(r.output);
+  CHECK(r.exit_code == 0);
+  const std::vector<std::string> rows = lines_of(read_text(dir / "out/runs.csv"));
+  REQUIRE(rows.size() == 2);
+  CHECK(rows[1].find(",ok,") != std::string::npos);
+}

@@ -134,9 +134,15 @@ std::string summary_markdown(const SweepSpec& spec, const std::vector<RunRecord>
   if (!spec.description.empty()) out << spec.description << "\n\n";
   out << "- c3reg " << info.version << ", commit " << info.commit << "\n";
   out << "- " << info.date_utc << " on " << info.machine << "\n";
-  out << "- " << records.size() << " runs, " << info.jobs << " at once with " << info.threads_per_run
-      << " thread(s) each; this invocation took " << num(info.wall_time_s, 4) << " s, the finished runs "
-      << num(info.run_time_s, 4) << " s of registration in all\n";
+  if (info.slurm_submission > 0)
+    out << "- " << records.size() << " runs, as Slurm array tasks of " << info.threads_per_run
+        << " CPU(s) each; submission " << info.slurm_submission << " took " << num(info.wall_time_s, 4)
+        << " s from sbatch to this merge, the finished runs " << num(info.run_time_s, 4)
+        << " s of registration in all\n";
+  else
+    out << "- " << records.size() << " runs, " << info.jobs << " at once with " << info.threads_per_run
+        << " thread(s) each; this invocation took " << num(info.wall_time_s, 4) << " s, the finished runs "
+        << num(info.run_time_s, 4) << " s of registration in all\n";
   if (spec.synthetic)
     out << "- sequences: " << spec.synth.count << " synthetic, " << spec.synth.frames << " frames, trajectory "
         << spec.synth.trajectory << ", texture " << spec.synth.texture << ", image scale " << num(spec.synth.image_scale)

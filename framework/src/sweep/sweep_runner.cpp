@@ -146,9 +146,8 @@ void check_sweep_overrides(const SweepSpec& spec, const Registry& registry) {
   }
 }
 
-SweepOutcome run_sweep(const SweepSpec& spec, const Registry& registry, const SweepOptions& options,
-                       std::ostream& log) {
-  const auto t_start = Clock::now();
+SweepPlan plan_sweep(const SweepSpec& spec, const Registry& registry, const SweepOptions& options,
+                     SweepSequences sequences, std::ostream& log) {
   if (options.out_dir.empty()) fail("sweep: no output folder (--out)");
   check_sweep_overrides(spec, registry);
   // A folder is a sweep's own or new: never write runs.csv and summaries over somebody's files, nor its inputs.
@@ -168,7 +167,10 @@ SweepOutcome run_sweep(const SweepSpec& spec, const Registry& registry, const Sw
   }
 
   // The sequences: a list of configs, or the synthetic set of each cell (made once, shared between cells).
-  const std::string data_dir = options.data_dir.empty() ? join_path(options.out_dir, "sequences") : options.data_dir;
+  SweepPlan plan;
+  plan.data_dir = options.data_dir.empty() ? join_path(options.out_dir, "sequences") : options.data_dir;
+  plan.runs_dir = join_path(options.out_dir, "runs");
+  const bool make = sequences == SweepSequences::Make && !options.dry_run;
   std::map<std::string, std::vector<std::string>> made;
   auto configs_of = [&](const std::vector<std::size_t>& cell) {
     if (!spec.synthetic) {
@@ -179,30 +181,28 @@ SweepOutcome run_sweep(const SweepSpec& spec, const Registry& registry, const Sw
     }
     synth::SynthSetSettings s = cell_synth_settings(spec, cell);
     if (options.max_sequences > 0) s.count = std::min(s.count, options.max_sequences);
-    const std::string key = synth::synth_set_sequence_dir(data_dir, s, 0);
+    const std::string key = synth::synth_set_sequence_dir(plan.data_dir, s, 0);
     auto it = made.find(key);
     if (it != made.end()) return it->second;
     std::vector<std::string> configs;
-    if (options.dry_run) {
-      for (int i = 0; i < s.count; ++i) configs.push_back(join_path(synth::synth_set_sequence_dir(data_dir, s, i), "config.yaml"));
+    if (make) {
+      configs = synth::make_synth_set(plan.data_dir, s, registry, log);
     } else {
-      configs = synth::make_synth_set(data_dir, s, registry, log);
+      for (int i = 0; i < s.count; ++i)
+        configs.push_back(join_path(synth::synth_set_sequence_dir(plan.data_dir, s, i), "config.yaml"));
     }
     made[key] = configs;
     return configs;
   };
-  const std::vector<SweepRun> runs = expand_sweep(spec, configs_of);
+  plan.runs = expand_sweep(spec, configs_of);
 
-  // Every run's whole config is checked against its sequence before the first starts.
-  const std::string runs_dir = join_path(options.out_dir, "runs");
-  std::vector<RunRecord> records(runs.size());
-  std::vector<std::size_t> pending;
-  SweepOutcome outcome;
-  outcome.runs = static_cast<int>(runs.size());
-  for (std::size_t i = 0; i < runs.size(); ++i) {
-    records[i].run = &runs[i];
-    const SweepRun& run = runs[i];
-    if (!options.dry_run) {
+  // Every run's whole config is checked against its sequence before the first starts (with List, those whose
+  // sequence is there yet; the rest are checked by the task that runs them).
+  plan.records.resize(plan.runs.size());
+  for (std::size_t i = 0; i < plan.runs.size(); ++i) {
+    plan.records[i].run = &plan.runs[i];
+    const SweepRun& run = plan.runs[i];
+    if (!options.dry_run && (make || path_exists(run.sequence_config))) {
       if (!path_exists(run.sequence_config)) fail("sweep: run " + run.id + ": no sequence config " + run.sequence_config);
       try {
         resolve_run_config(load_sequence_config(run.sequence_config, run.overrides), registry);
@@ -210,7 +210,7 @@ SweepOutcome run_sweep(const SweepSpec& spec, const Registry& registry, const Sw
         fail("sweep: run " + run.id + " (" + run.sequence_config + "): " + e.what());
       }
     }
-    const std::string dir = join_path(runs_dir, run.id);
+    const std::string dir = join_path(plan.runs_dir, run.id);
     const std::string recorded = join_path(dir, "run.yaml");
     if (path_exists(recorded)) {
       const YAML::Node old = load_yaml_file(recorded, "run record");
@@ -220,24 +220,117 @@ SweepOutcome run_sweep(const SweepSpec& spec, const Registry& registry, const Sw
     }
     const std::string result = join_path(join_path(dir, "registration"), "result.yaml");
     if (path_exists(result)) {
-      read_run_result(result, &records[i]);
-      ++outcome.finished_before;
+      read_run_result(result, &plan.records[i]);
+      ++plan.finished_before;
     } else {
-      pending.push_back(i);
+      plan.pending.push_back(i);
     }
   }
+  return plan;
+}
+
+std::string run_sweep_registration(const SweepPlan& plan, const SweepOptions& options, std::size_t run_index,
+                                   int threads, int slot, RunRecord* record) {
+  const SweepRun& run = plan.runs.at(run_index);
+  const std::string dir = join_path(plan.runs_dir, run.id);
+  const std::string reg = join_path(dir, "registration");
+  const std::string log_path = join_path(dir, "register.log");
+  const std::string program = options.program.empty() ? self_program() : options.program;
+  try {
+    make_dirs(dir);
+    AtomicFile f(join_path(dir, "run.yaml"));
+    f.write(yaml_text(run_yaml(run)));
+    f.commit();
+    std::vector<std::string> argv = {program, "register", run.sequence_config, "--out", reg, "--quiet", "--overwrite"};
+    for (const auto& p : options.plugin_paths) argv.insert(argv.end(), {"--plugin-path", p});
+    for (const auto& o : run.overrides) argv.insert(argv.end(), {"--set", o});
+    argv.insert(argv.end(), {"--set", "threads=" + std::to_string(threads)});
+    const int status = run_child(argv, log_path, slot);
+    if (status != 0) return "exit " + std::to_string(status) + ": " + last_error_line(log_path);
+    read_run_result(join_path(reg, "result.yaml"), record);
+    return "";
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+}
+
+void write_sweep_record(const SweepSpec& spec, const SweepOptions& options, const SweepPlan& plan, int jobs,
+                        int threads_per_run) {
+  make_dirs(options.out_dir);
+  write_output_marker(options.out_dir);
+  YAML::Node record;
+  record["sweep_file"] = spec.path;
+  record["profile"] = spec.quick ? "quick" : "full";
+  record["c3reg_version"] = C3REG_VERSION;
+  record["git_commit"] = C3REG_GIT_COMMIT;
+  record["date_utc"] = utc_timestamp();
+  record["machine"] = machine_summary();
+  record["jobs"] = jobs;
+  record["threads_per_run"] = threads_per_run;
+  record["data_dir"] = plan.data_dir;
+  record["max_sequences"] = options.max_sequences;
+  record["spec"] = spec.resolved;
+  AtomicFile f(join_path(options.out_dir, "sweep.yaml"));
+  f.write("# c3reg sweep record: the sweep file as run (quick profile merged), and where.\n" + yaml_text(record));
+  f.commit();
+}
+
+void write_sweep_results(const SweepSpec& spec, const SweepOptions& options, const std::vector<RunRecord>& records,
+                         int jobs, int threads_per_run, double wall_time_s, std::ostream& log,
+                         int slurm_submission) {
+  SweepRecordInfo info;
+  info.date_utc = utc_timestamp();
+  info.machine = machine_summary();
+  info.version = C3REG_VERSION;
+  info.commit = C3REG_GIT_COMMIT;
+  info.jobs = jobs;
+  info.threads_per_run = threads_per_run;
+  info.max_sequences = options.max_sequences;
+  info.wall_time_s = wall_time_s;
+  info.slurm_submission = slurm_submission;
+  int finished = 0, failed = 0;
+  for (const auto& r : records) {
+    if (r.status == RunRecord::Status::Succeeded) {
+      info.run_time_s += r.wall_time_s;
+      ++finished;
+    }
+    if (r.status == RunRecord::Status::Failed) ++failed;
+  }
+  {
+    AtomicFile f(join_path(options.out_dir, "runs.csv"));
+    f.write(runs_csv(spec, records));
+    f.commit();
+  }
+  const std::vector<std::string> plots = write_sweep_plots(spec, records, options.out_dir);
+  AtomicFile summary(join_path(options.out_dir, "summary.md"));
+  summary.write(summary_markdown(spec, records, info, plots));
+  summary.commit();
+  log << "wrote " << join_path(options.out_dir, "runs.csv") << ", summary.md and " << plots.size() << " plot"
+      << (plots.size() == 1 ? "" : "s") << " (" << finished << " of " << records.size() << " runs finished, " << failed
+      << " failed, " << number_text(wall_time_s, 4) << " s)\n";
+}
+
+SweepOutcome run_sweep(const SweepSpec& spec, const Registry& registry, const SweepOptions& options,
+                       std::ostream& log) {
+  const auto t_start = Clock::now();
+  SweepPlan plan = plan_sweep(spec, registry, options, SweepSequences::Make, log);
+  std::vector<RunRecord>& records = plan.records;
+  const std::vector<std::size_t>& pending = plan.pending;
+  SweepOutcome outcome;
+  outcome.runs = static_cast<int>(plan.runs.size());
+  outcome.finished_before = plan.finished_before;
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const int jobs = std::max(1, std::min({options.jobs > 0 ? options.jobs : cores, kMaxChildren,
                                          static_cast<int>(std::max<std::size_t>(1, pending.size()))}));
   const int threads = options.threads_per_run > 0 ? options.threads_per_run : std::max(1, cores / jobs);
   log << "c3reg sweep " << spec.name << (spec.quick ? " (quick profile)" : "")
       << (options.max_sequences > 0 ? " (first " + std::to_string(options.max_sequences) + " sequences)" : "") << ": "
-      << runs.size() << " runs ("
+      << plan.runs.size() << " runs ("
       << outcome.finished_before << " finished before), " << jobs << " at once with " << threads << " thread"
       << (threads > 1 ? "s" : "") << " each\n" << std::flush;
   if (options.dry_run) {
     // What each run would be: `c3reg register CONFIG --set ...`, with the sweep's overrides resolved.
-    for (const auto& run : runs) {
+    for (const auto& run : plan.runs) {
       log << "  " << run.id << ": " << run.sequence_config;
       for (const auto& o : run.overrides) log << " --set " << o;
       log << "\n";
@@ -245,33 +338,7 @@ SweepOutcome run_sweep(const SweepSpec& spec, const Registry& registry, const Sw
     log << "nothing was run or written\n";
     return outcome;
   }
-  make_dirs(options.out_dir);
-  write_output_marker(options.out_dir);
-  SweepRecordInfo info;
-  info.date_utc = utc_timestamp();
-  info.machine = machine_summary();
-  info.version = C3REG_VERSION;
-  info.commit = C3REG_GIT_COMMIT;
-  info.jobs = jobs;
-  info.threads_per_run = threads;
-  info.max_sequences = options.max_sequences;
-  {
-    YAML::Node record;
-    record["sweep_file"] = spec.path;
-    record["profile"] = spec.quick ? "quick" : "full";
-    record["c3reg_version"] = info.version;
-    record["git_commit"] = info.commit;
-    record["date_utc"] = info.date_utc;
-    record["machine"] = info.machine;
-    record["jobs"] = jobs;
-    record["threads_per_run"] = threads;
-    record["data_dir"] = data_dir;
-    record["max_sequences"] = options.max_sequences;
-    record["spec"] = spec.resolved;
-    AtomicFile f(join_path(options.out_dir, "sweep.yaml"));
-    f.write("# c3reg sweep record: the sweep file as run (quick profile merged), and where.\n" + yaml_text(record));
-    f.commit();
-  }
+  write_sweep_record(spec, options, plan, jobs, threads);
   std::mutex mutex;
   auto write_csv = [&]() {
     AtomicFile f(join_path(options.out_dir, "runs.csv"));
@@ -280,7 +347,6 @@ SweepOutcome run_sweep(const SweepSpec& spec, const Registry& registry, const Sw
   };
   write_csv();
 
-  const std::string program = options.program.empty() ? self_program() : options.program;
   set_interrupt_hook(stop_children);
   std::atomic<std::size_t> next{0};
   std::atomic<int> done{0};
@@ -290,25 +356,7 @@ SweepOutcome run_sweep(const SweepSpec& spec, const Registry& registry, const Sw
       for (std::size_t p = next++; p < pending.size(); p = next++) {
         RunRecord& rec = records[pending[p]];
         const SweepRun& run = *rec.run;
-        const std::string dir = join_path(runs_dir, run.id);
-        const std::string reg = join_path(dir, "registration");
-        const std::string log_path = join_path(dir, "register.log");
-        std::string error;
-        int status = -1;
-        try {
-          make_dirs(dir);
-          AtomicFile f(join_path(dir, "run.yaml"));
-          f.write(yaml_text(run_yaml(run)));
-          f.commit();
-          std::vector<std::string> argv = {program, "register", run.sequence_config, "--out", reg, "--quiet", "--overwrite"};
-          for (const auto& o : run.overrides) argv.insert(argv.end(), {"--set", o});
-          argv.insert(argv.end(), {"--set", "threads=" + std::to_string(threads)});
-          status = run_child(argv, log_path, w);
-          if (status == 0) read_run_result(join_path(reg, "result.yaml"), &rec);
-          else error = "exit " + std::to_string(status) + ": " + last_error_line(log_path);
-        } catch (const std::exception& e) {
-          error = e.what();
-        }
+        const std::string error = run_sweep_registration(plan, options, pending[p], threads, w, &rec);
         std::lock_guard<std::mutex> lock(mutex);
         if (error.empty()) {
           ++outcome.succeeded;
@@ -335,16 +383,8 @@ SweepOutcome run_sweep(const SweepSpec& spec, const Registry& registry, const Sw
   for (auto& t : workers) t.join();
   set_interrupt_hook(nullptr);
 
-  info.wall_time_s = std::chrono::duration<double>(Clock::now() - t_start).count();
-  for (const auto& r : records)
-    if (r.status == RunRecord::Status::Succeeded) info.run_time_s += r.wall_time_s;
-  const std::vector<std::string> plots = write_sweep_plots(spec, records, options.out_dir);
-  AtomicFile summary(join_path(options.out_dir, "summary.md"));
-  summary.write(summary_markdown(spec, records, info, plots));
-  summary.commit();
-  log << "wrote " << join_path(options.out_dir, "runs.csv") << ", summary.md and " << plots.size() << " plot"
-      << (plots.size() == 1 ? "" : "s") << " (" << outcome.succeeded + outcome.finished_before << " of " << runs.size()
-      << " runs finished, " << outcome.failed << " failed, " << number_text(info.wall_time_s, 4) << " s)\n";
+  write_sweep_results(spec, options, records, jobs, threads,
+                      std::chrono::duration<double>(Clock::now() - t_start).count(), log);
   return outcome;
 }
 

@@ -38,6 +38,7 @@ struct SweepRecordInfo {
   double run_time_s = 0;    // sum of every finished run's wall time (also those of earlier invocations)
   int jobs = 0, threads_per_run = 0;
   int max_sequences = 0;  // > 0: a partial run of the sweep (its first N sequences)
+  int slurm_submission = 0;  // > 0: merged after that Slurm submission (wall time counts from its sbatch)
 };
 std::string summary_markdown(const SweepSpec& spec, const std::vector<RunRecord>& records, const SweepRecordInfo& info,
                              const std::vector<std::string>& plot_files);

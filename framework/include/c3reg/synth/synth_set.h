@@ -25,6 +25,9 @@ struct SynthSetSettings {
 // Folder of sequence i inside data_dir (made or not): <trajectory>-<frames>f-x<scale>-<texture>/seed<seed>.
 std::string synth_set_sequence_dir(const std::string& data_dir, const SynthSetSettings& settings, int i);
 
+// Makes sequence i of the set unless it is there (whole) already; returns its config.yaml.
+std::string make_synth_sequence(const std::string& data_dir, const SynthSetSettings& settings, int i,
+                                const Registry& registry, std::ostream& log);
 // Makes whatever sequence of the set is missing (each appears whole or not at all) and returns every sequence's
 // config.yaml, in order. Existing sequences are kept, so an interrupted set resumes.
 std::vector<std::string> make_synth_set(const std::string& data_dir, const SynthSetSettings& settings,
