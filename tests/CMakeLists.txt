@@ -45,3 +45,16 @@ add_test(NAME python_reader
                  ${C3REG_PYTHON} -m unittest -v test_c3reg_io
          WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
 set_tests_properties(python_reader PROPERTIES TIMEOUT 300)
+
+# c3reg sweep --slurm against a real Slurm: scripts/slurm-local.sh starts a single-node cluster (munged, slurmctld,
+# slurmd on localhost, everything in build/slurm) before the test and stops it after. Needs Debian's slurm-wlm
+# and munge (scripts/install-deps.sh); the test fails, not skips, when the cluster cannot start.
+set(C3REG_SLURM_DIR ${CMAKE_BINARY_DIR}/slurm)
+add_test(NAME slurm.start COMMAND ${PROJECT_SOURCE_DIR}/scripts/slurm-local.sh start ${C3REG_SLURM_DIR})
+add_test(NAME slurm.stop COMMAND ${PROJECT_SOURCE_DIR}/scripts/slurm-local.sh stop ${C3REG_SLURM_DIR})
+add_test(NAME slurm_sweep
+         COMMAND ${PROJECT_SOURCE_DIR}/tests/slurm/test_slurm_sweep.sh $<TARGET_FILE:c3reg> ${C3REG_SLURM_DIR}
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(slurm.start PROPERTIES FIXTURES_SETUP slurm TIMEOUT 120)
+set_tests_properties(slurm.stop PROPERTIES FIXTURES_CLEANUP slurm TIMEOUT 60)
+set_tests_properties(slurm_sweep PROPERTIES FIXTURES_REQUIRED slurm TIMEOUT 1800)
