@@ -250,7 +250,7 @@ TEST_CASE("sweep: an output folder that is not this sweep's is refused, and left
   CHECK_THAT(r.output, Catch::Contains("holds the sweep 'table3_losses'"));
 }
 
-TEST_CASE("sweep: --plugin-path reaches every registration it starts", "[sweep]") {
+TEST_CASE("sweep: --plugin-path reaches every registration it starts, and --status reads a local sweep's folder", "[sweep]") {
   // The loss lives in a plugin folder named only on the sweep's command line; each run is a child `c3reg register`,
   // which must be given the folder too (it was not, and every run failed with "unknown loss").
   c3reg_test::TempDir dir("sweep_plugin_path");
@@ -268,4 +268,14 @@ set:
   const std::vector<std::string> rows = lines_of(read_text(dir / "out/runs.csv"));
   REQUIRE(rows.size() == 2);
   CHECK(rows[1].find(",ok,") != std::string::npos);
+
+  // --status on a local sweep's folder counts from the folder: a run whose result is gone has none.
+  auto status = c3reg_test::run_c3reg("sweep " + (dir / "out") + " --status");
+  CHECK(status.exit_code == 0);
+  CHECK_THAT(status.output, Catch::Contains("1 runs: 1 done, 0 running, 0 queued, 0 failed, 0 without a result"));
+  fs::remove_all(dir / "out/runs/seq1-seed1/registration");
+  status = c3reg_test::run_c3reg("sweep " + (dir / "out") + " --status");
+  CHECK_THAT(status.output, Catch::Contains("0 done, 0 running, 0 queued, 0 failed, 1 without a result") &&
+                                Catch::Contains("no result: seq1-seed1"));
+  CHECK(c3reg_test::run_c3reg("sweep " + (dir / "s.yaml") + " --status").exit_code == 1);  // a file, not a folder
 }

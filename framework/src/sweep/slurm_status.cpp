@@ -46,12 +46,14 @@ void print_sweep_status(const std::string& out_dir, std::ostream& log) {
   std::map<std::string, std::string> queued;  // run id -> Slurm state
   std::string queue_note;
   YAML::Node last;
+  bool submitted_to_slurm = false;  // (a default YAML::Node is a defined null, true as a bool)
   if (path_exists(slurm::submissions_file(out_dir))) {
     const YAML::Node all = load_yaml_file(slurm::submissions_file(out_dir), "Slurm submission record");
-    if (all.IsSequence() && all.size() > 0) last = all[all.size() - 1];
+    submitted_to_slurm = all.IsSequence() && all.size() > 0;
+    if (submitted_to_slurm) last = all[all.size() - 1];
   }
   std::map<std::string, std::string> job_states;  // job id -> a state seen in the queue ("" = not queued)
-  if (last) {
+  if (submitted_to_slurm) {
     const std::vector<std::string> submitted = slurm::read_lines(join_path(last["folder"].Scalar(), "runs.txt"));
     const std::string runs_job = last["runs_job"].as<std::string>("");
     try {
@@ -91,12 +93,12 @@ void print_sweep_status(const std::string& out_dir, std::ostream& log) {
   }
   log << "sweep " << name << " in " << out_dir << ": " << ids.size() << " runs: " << done << " done, " << running
       << " running, " << waiting << " queued, " << failed << " failed, " << missing << " without a result"
-      << (last ? " and not queued" : "") << queue_note << "\n";
+      << (submitted_to_slurm ? " and not queued" : "") << queue_note << "\n";
   for (const auto& f : failures) log << "  failed: " << f << "\n";
   const std::size_t shown = std::min<std::size_t>(missing_ids.size(), 10);
   for (std::size_t i = 0; i < shown; ++i) log << "  no result: " << missing_ids[i] << "\n";
   if (missing_ids.size() > shown) log << "  ... and " << missing_ids.size() - shown << " more without a result\n";
-  if (last) {
+  if (submitted_to_slurm) {
     auto job = [&](const char* key, const char* what) {
       const std::string id = last[key].as<std::string>("");
       if (id.empty()) return;

@@ -101,12 +101,13 @@ int registration_task(const SweepSpec& spec, const Registry& registry, const Swe
   return 1;
 }
 
-// The newest entry of slurm/submissions.yaml (a null node when there is none).
+// The newest entry of slurm/submissions.yaml (an empty map when there is none, whose keys all read as absent).
 YAML::Node last_submission(const std::string& out_dir) {
   const std::string path = slurm::submissions_file(out_dir);
-  if (!path_exists(path)) return YAML::Node();
+  const YAML::Node none(YAML::NodeType::Map);
+  if (!path_exists(path)) return none;
   const YAML::Node all = load_yaml_file(path, "Slurm submission record");
-  return all.IsSequence() && all.size() > 0 ? all[all.size() - 1] : YAML::Node();
+  return all.IsSequence() && all.size() > 0 ? all[all.size() - 1] : none;
 }
 
 int merge_task(const SweepSpec& spec, const Registry& registry, const SweepOptions& options, std::ostream& log) {
@@ -115,8 +116,8 @@ int merge_task(const SweepSpec& spec, const Registry& registry, const SweepOptio
   const YAML::Node last = last_submission(options.out_dir);
   // Which array task ran each run of the newest submission, to name the Slurm log of one that left no record.
   std::vector<std::string> submitted;
-  if (last && last["folder"]) submitted = slurm::read_lines(join_path(last["folder"].Scalar(), "runs.txt"));
-  const std::string runs_job = last && last["runs_job"] ? last["runs_job"].Scalar() : "?";
+  if (last["folder"]) submitted = slurm::read_lines(join_path(last["folder"].Scalar(), "runs.txt"));
+  const std::string runs_job = last["runs_job"] ? last["runs_job"].Scalar() : "?";
   int failed = 0;
   for (std::size_t i : plan.pending) {
     RunRecord& rec = plan.records[i];
@@ -141,9 +142,9 @@ int merge_task(const SweepSpec& spec, const Registry& registry, const SweepOptio
                       : "not submitted: no task of the newest submission runs it";
   }
   const double wall_s =
-      last && last["submitted_unix_s"] ? static_cast<double>(std::time(nullptr) - last["submitted_unix_s"].as<long>(0)) : 0;
-  write_sweep_results(spec, options, plan.records, 0, last && last["cpus_per_task"] ? last["cpus_per_task"].as<int>(1) : 1,
-                      wall_s, log, last && last["submission"] ? last["submission"].as<int>(1) : 1);
+      last["submitted_unix_s"] ? static_cast<double>(std::time(nullptr) - last["submitted_unix_s"].as<long>(0)) : 0;
+  write_sweep_results(spec, options, plan.records, 0, last["cpus_per_task"] ? last["cpus_per_task"].as<int>(1) : 1,
+                      wall_s, log, last["submission"] ? last["submission"].as<int>(1) : 1);
   if (failed > 0) log << failed << " of " << plan.runs.size() << " runs have no result (see runs.csv)\n";
   return 0;
 }
