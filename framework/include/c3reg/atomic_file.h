@@ -50,6 +50,9 @@ class StagedDir {
 // Not for a signal handler (it allocates and takes a lock): interrupt.h runs it on a thread of its own.
 std::vector<std::string> remove_staged_outputs() noexcept;
 
+// The whole of `text` into PATH through an AtomicFile: a reader sees the old file or the new one, never half.
+void write_file_atomically(const std::string& path, const std::string& text);
+
 bool path_exists(const std::string& path);
 void make_dirs(const std::string& path);  // mkdir -p; Error naming the path on failure
 std::string parent_dir(const std::string& path);

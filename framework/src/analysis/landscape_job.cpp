@@ -90,12 +90,6 @@ YAML::Node stage_yaml(const StageLandscape& L, const EdgeSettings& edges, int po
   return n;
 }
 
-void write_text(const std::string& path, const std::string& text) {
-  AtomicFile f(path);
-  f.write(text);
-  f.commit();
-}
-
 }  // namespace
 
 void check_landscape_options(const RunConfig& run, const LandscapeOptions& options) {
@@ -170,10 +164,10 @@ void run_landscape(const RunConfig& run, const Registry& registry, const Landsca
     const double scale = run.registration.scales[stage];
     const StageLandscape L = stage_landscape(*objective, stage, scale, so, marks);
     const std::string prefix = "stage" + std::to_string(stage + 1);
-    write_text(join_path(staged.path(), prefix + "_slices.csv"), slices_csv(L));
+    write_file_atomically(join_path(staged.path(), prefix + "_slices.csv"), slices_csv(L));
     write_image(join_path(staged.path(), prefix + "_slices.png"), draw_stage_slices(L));
     if (L.pair) {
-      write_text(join_path(staged.path(), prefix + "_pair.csv"), pair_csv(*L.pair));
+      write_file_atomically(join_path(staged.path(), prefix + "_pair.csv"), pair_csv(*L.pair));
       write_image(join_path(staged.path(), prefix + "_pair.png"), draw_stage_pair(L));
     }
     out["stages"].push_back(stage_yaml(L, run.edges, so.points, prefix));
@@ -188,7 +182,7 @@ void run_landscape(const RunConfig& run, const Registry& registry, const Landsca
   out["renders"] = renders;
   out["wall_time_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   out["config"] = resolved_config_yaml(run);
-  write_text(join_path(staged.path(), "landscape.yaml"),
+  write_file_atomically(join_path(staged.path(), "landscape.yaml"),
              std::string("# c3reg landscape: the registration loss through a transform, per stage (unit-box "
                          "coordinates; physical values in rad and mm).\n") +
                  yaml_text(out));

@@ -12,6 +12,7 @@
 
 #include "c3reg/error.h"
 #include "c3reg/atomic_file.h"
+#include "c3reg/config.h"
 
 extern char** environ;
 
@@ -97,6 +98,21 @@ std::string submission_dir(const std::string& out_dir, int n) {
 std::string logs_dir(const std::string& out_dir) { return join_path(slurm_dir(out_dir), "logs"); }
 std::string all_runs_file(const std::string& out_dir) { return join_path(slurm_dir(out_dir), "runs.txt"); }
 std::string task_record_file(const std::string& run_dir) { return join_path(run_dir, "task.yaml"); }
+
+YAML::Node newest_submission(const std::string& out_dir) {
+  const std::string path = submissions_file(out_dir);
+  const YAML::Node none(YAML::NodeType::Map);
+  if (!path_exists(path)) return none;
+  const YAML::Node all = load_yaml_file(path, "Slurm submission record");
+  return all.IsSequence() && all.size() > 0 ? all[all.size() - 1] : none;
+}
+
+std::string task_failure_text(const std::string& record_path) {
+  const YAML::Node f = load_yaml_file(record_path, "task record");
+  return f["reason"].as<std::string>("?") + " (task " + f["task"].as<std::string>("?") + " on " +
+         f["node"].as<std::string>("?") + "; logs: " + f["register_log"].as<std::string>("?") + ", " +
+         f["slurm_log"].as<std::string>("?") + ")";
+}
 
 std::vector<std::string> read_lines(const std::string& path) {
   std::ifstream in(path);

@@ -2,6 +2,8 @@
 // layout of a submission in the sweep's folder. Private to framework/src/sweep.
 #pragma once
 
+#include <yaml-cpp/yaml.h>
+
 #include <string>
 #include <vector>
 
@@ -33,6 +35,12 @@ std::string submission_dir(const std::string& out_dir, int n);  // slurm/submit-
 std::string logs_dir(const std::string& out_dir);               // slurm/logs (Slurm's own output of each task)
 std::string all_runs_file(const std::string& out_dir);          // slurm/runs.txt: every run id of the sweep, in order
 std::string task_record_file(const std::string& run_dir);       // runs/<id>/task.yaml: why a task failed
+
+// The newest entry of slurm/submissions.yaml; an empty map, whose keys all read as absent, when OUT was never
+// submitted.
+YAML::Node newest_submission(const std::string& out_dir);
+// A failed task's record (task_record_file) as one line: "REASON (task JOB_INDEX on NODE; logs: ..., ...)".
+std::string task_failure_text(const std::string& record_path);
 
 // The lines of a task list (runs.txt, sequences.txt); Error naming the file when it is missing.
 std::vector<std::string> read_lines(const std::string& path);

@@ -45,13 +45,8 @@ void print_sweep_status(const std::string& out_dir, std::ostream& log) {
   // The newest submission's tasks in the queue, by run id.
   std::map<std::string, std::string> queued;  // run id -> Slurm state
   std::string queue_note;
-  YAML::Node last;
-  bool submitted_to_slurm = false;  // (a default YAML::Node is a defined null, true as a bool)
-  if (path_exists(slurm::submissions_file(out_dir))) {
-    const YAML::Node all = load_yaml_file(slurm::submissions_file(out_dir), "Slurm submission record");
-    submitted_to_slurm = all.IsSequence() && all.size() > 0;
-    if (submitted_to_slurm) last = all[all.size() - 1];
-  }
+  const YAML::Node last = slurm::newest_submission(out_dir);
+  const bool submitted_to_slurm = last["submission"].IsDefined();
   std::map<std::string, std::string> job_states;  // job id -> a state seen in the queue ("" = not queued)
   if (submitted_to_slurm) {
     const std::vector<std::string> submitted = slurm::read_lines(join_path(last["folder"].Scalar(), "runs.txt"));
@@ -83,9 +78,7 @@ void print_sweep_status(const std::string& out_dir, std::ostream& log) {
     const std::string task_record = slurm::task_record_file(run_dir);
     if (path_exists(task_record)) {
       ++failed;
-      const YAML::Node f = load_yaml_file(task_record, "task record");
-      failures.push_back(id + ": " + f["reason"].as<std::string>("?") + " (logs: " +
-                         f["register_log"].as<std::string>("?") + ", " + f["slurm_log"].as<std::string>("?") + ")");
+      failures.push_back(id + ": " + slurm::task_failure_text(task_record));
       continue;
     }
     ++missing;

@@ -127,12 +127,6 @@ std::string submit(const std::vector<std::string>& argv, const std::string& kind
   return id;
 }
 
-void write_text(const std::string& path, const std::string& text) {
-  AtomicFile f(path);
-  f.write(text);
-  f.commit();
-}
-
 }  // namespace
 
 SweepOutcome submit_sweep_to_slurm(const SweepSpec& spec, const Registry& registry, const SweepOptions& options,
@@ -215,12 +209,12 @@ SweepOutcome submit_sweep_to_slurm(const SweepSpec& spec, const Registry& regist
   write_sweep_record(spec, options, plan, slurm.array_limit, slurm.cpus_per_task);
   make_dirs(dir);
   make_dirs(slurm::logs_dir(options.out_dir));
-  write_text(runs_job.list_file, run_list);
-  if (!sequences.empty()) write_text(sequence_job.list_file, sequence_list);
-  write_text(slurm::all_runs_file(options.out_dir), all_runs);
+  write_file_atomically(runs_job.list_file, run_list);
+  if (!sequences.empty()) write_file_atomically(sequence_job.list_file, sequence_list);
+  write_file_atomically(slurm::all_runs_file(options.out_dir), all_runs);
   for (const BatchJob* job : jobs)
-    write_text(job->script_path, batch_script(spec, options, slurm, plan.data_dir, submission, *job));
-  write_text(join_path(options.out_dir, "runs.csv"), runs_csv(spec, plan.records));
+    write_file_atomically(job->script_path, batch_script(spec, options, slurm, plan.data_dir, submission, *job));
+  write_file_atomically(join_path(options.out_dir, "runs.csv"), runs_csv(spec, plan.records));
 
   std::vector<std::string> submitted;  // cancelled again if a later sbatch refuses its job
   auto submit_or_cancel = [&](const std::vector<std::string>& argv, const std::string& kind) {
@@ -257,7 +251,7 @@ SweepOutcome submit_sweep_to_slurm(const SweepSpec& spec, const Registry& regist
   entry["folder"] = dir;
   if (!submissions.IsSequence()) submissions = YAML::Node(YAML::NodeType::Sequence);
   submissions.push_back(entry);
-  write_text(submissions_path, "# c3reg sweep --slurm: each submission's jobs, newest last.\n" + yaml_text(submissions));
+  write_file_atomically(submissions_path, "# c3reg sweep --slurm: each submission's jobs, newest last.\n" + yaml_text(submissions));
 
   log << "submitted: " << (sequences_id.empty() ? "" : "sequences job " + sequences_id + ", ") << "registrations job "
       << runs_id << " (an array of " << plan.pending.size() << (sequences_id.empty() ? "" : ", after the sequences")

@@ -94,26 +94,16 @@ int registration_task(const SweepSpec& spec, const Registry& registry, const Swe
   failure["node"] = env_or("SLURMD_NODENAME", "?");
   failure["register_log"] = join_path(run_dir, "register.log");
   failure["slurm_log"] = own_slurm_log(options.out_dir);
-  AtomicFile f(record_path);
-  f.write("# c3reg sweep --slurm: why this run's task failed (the merge copies it into runs.csv).\n" + yaml_text(failure));
-  f.commit();
+  write_file_atomically(record_path, "# c3reg sweep --slurm: why this run's task failed (the merge copies it into "
+                                     "runs.csv).\n" + yaml_text(failure));
   log << id << ": FAILED (" << error << ")\n";
   return 1;
-}
-
-// The newest entry of slurm/submissions.yaml (an empty map when there is none, whose keys all read as absent).
-YAML::Node last_submission(const std::string& out_dir) {
-  const std::string path = slurm::submissions_file(out_dir);
-  const YAML::Node none(YAML::NodeType::Map);
-  if (!path_exists(path)) return none;
-  const YAML::Node all = load_yaml_file(path, "Slurm submission record");
-  return all.IsSequence() && all.size() > 0 ? all[all.size() - 1] : none;
 }
 
 int merge_task(const SweepSpec& spec, const Registry& registry, const SweepOptions& options, std::ostream& log) {
   std::ostringstream quiet;
   SweepPlan plan = plan_sweep(spec, registry, options, SweepSequences::List, quiet);
-  const YAML::Node last = last_submission(options.out_dir);
+  const YAML::Node last = slurm::newest_submission(options.out_dir);
   // Which array task ran each run of the newest submission, to name the Slurm log of one that left no record.
   std::vector<std::string> submitted;
   if (last["folder"]) submitted = slurm::read_lines(join_path(last["folder"].Scalar(), "runs.txt"));
@@ -126,10 +116,7 @@ int merge_task(const SweepSpec& spec, const Registry& registry, const SweepOptio
     ++failed;
     const std::string record_path = slurm::task_record_file(run_dir);
     if (path_exists(record_path)) {
-      const YAML::Node f = load_yaml_file(record_path, "task record");
-      rec.message = f["reason"].as<std::string>("?") + " (task " + f["task"].as<std::string>("?") + " on " +
-                    f["node"].as<std::string>("?") + "; logs: " + f["register_log"].as<std::string>("?") + ", " +
-                    f["slurm_log"].as<std::string>("?") + ")";
+      rec.message = slurm::task_failure_text(record_path);
       continue;
     }
     std::size_t k = 0;

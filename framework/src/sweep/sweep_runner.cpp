@@ -238,9 +238,7 @@ std::string run_sweep_registration(const SweepPlan& plan, const SweepOptions& op
   const std::string program = options.program.empty() ? self_program() : options.program;
   try {
     make_dirs(dir);
-    AtomicFile f(join_path(dir, "run.yaml"));
-    f.write(yaml_text(run_yaml(run)));
-    f.commit();
+    write_file_atomically(join_path(dir, "run.yaml"), yaml_text(run_yaml(run)));
     std::vector<std::string> argv = {program, "register", run.sequence_config, "--out", reg, "--quiet", "--overwrite"};
     for (const auto& p : options.plugin_paths) argv.insert(argv.end(), {"--plugin-path", p});
     for (const auto& o : run.overrides) argv.insert(argv.end(), {"--set", o});
@@ -270,9 +268,9 @@ void write_sweep_record(const SweepSpec& spec, const SweepOptions& options, cons
   record["data_dir"] = plan.data_dir;
   record["max_sequences"] = options.max_sequences;
   record["spec"] = spec.resolved;
-  AtomicFile f(join_path(options.out_dir, "sweep.yaml"));
-  f.write("# c3reg sweep record: the sweep file as run (quick profile merged), and where.\n" + yaml_text(record));
-  f.commit();
+  write_file_atomically(join_path(options.out_dir, "sweep.yaml"),
+                        "# c3reg sweep record: the sweep file as run (quick profile merged), and where.\n" +
+                            yaml_text(record));
 }
 
 void write_sweep_results(const SweepSpec& spec, const SweepOptions& options, const std::vector<RunRecord>& records,
@@ -296,15 +294,9 @@ void write_sweep_results(const SweepSpec& spec, const SweepOptions& options, con
     }
     if (r.status == RunRecord::Status::Failed) ++failed;
   }
-  {
-    AtomicFile f(join_path(options.out_dir, "runs.csv"));
-    f.write(runs_csv(spec, records));
-    f.commit();
-  }
+  write_file_atomically(join_path(options.out_dir, "runs.csv"), runs_csv(spec, records));
   const std::vector<std::string> plots = write_sweep_plots(spec, records, options.out_dir);
-  AtomicFile summary(join_path(options.out_dir, "summary.md"));
-  summary.write(summary_markdown(spec, records, info, plots));
-  summary.commit();
+  write_file_atomically(join_path(options.out_dir, "summary.md"), summary_markdown(spec, records, info, plots));
   log << "wrote " << join_path(options.out_dir, "runs.csv") << ", summary.md and " << plots.size() << " plot"
       << (plots.size() == 1 ? "" : "s") << " (" << finished << " of " << records.size() << " runs finished, " << failed
       << " failed, " << number_text(wall_time_s, 4) << " s)\n";
@@ -340,11 +332,7 @@ SweepOutcome run_sweep(const SweepSpec& spec, const Registry& registry, const Sw
   }
   write_sweep_record(spec, options, plan, jobs, threads);
   std::mutex mutex;
-  auto write_csv = [&]() {
-    AtomicFile f(join_path(options.out_dir, "runs.csv"));
-    f.write(runs_csv(spec, records));
-    f.commit();
-  };
+  auto write_csv = [&]() { write_file_atomically(join_path(options.out_dir, "runs.csv"), runs_csv(spec, records)); };
   write_csv();
 
   set_interrupt_hook(stop_children);
