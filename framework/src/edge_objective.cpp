@@ -96,38 +96,55 @@ Eigen::VectorXd EdgeObjective::unit_point(const Eigen::Isometry3d& T_world_model
   return delta.cwiseQuotient(half_range_);
 }
 
-double EdgeObjective::keyframe_cost(const Eigen::Isometry3d& T_model_world, std::size_t k, Workspace* ws) const {
-  const ObjectiveKeyframe& kf = keyframes_[k];
-  renderer_.render(rays_, T_model_world * kf.T_world_camera, render_outputs(), &ws->render);
+double EdgeObjective::keyframe_cost(const Eigen::Isometry3d& T_model_camera, std::size_t k, Workspace* ws) const {
+  renderer_.render(rays_, T_model_camera, render_outputs(), &ws->render);
   image_features(rendered_image(ws->render, &ws->lit), needs_, &ws->features);
-  return loss_.cost(ws->features, kf.target, kf.prepared.get());
+  return loss_.cost(ws->features, keyframes_[k].target, keyframes_[k].prepared.get());
 }
 
-std::vector<double> EdgeObjective::evaluate(const std::vector<Eigen::VectorXd>& xs) const {
+template <typename PoseOf>
+std::vector<double> EdgeObjective::mean_costs(std::size_t candidates, const PoseOf& pose) const {
   const std::size_t K = keyframes_.size();
-  std::vector<Eigen::Isometry3d> T_model_world(xs.size());
-  for (std::size_t i = 0; i < xs.size(); ++i) T_model_world[i] = model_transform(xs[i]).inverse();
-  std::vector<double> costs(xs.size() * K, 0.0);
-  const long pairs = static_cast<long>(xs.size() * K);
+  std::vector<double> costs(candidates * K, 0.0);
+  const long pairs = static_cast<long>(candidates * K);
   if (pairs >= 2L * threads_) {
     // One (candidate, keyframe) pair per task: with K = 5 and 100 candidates that is 500 even-sized tasks, which
     // keeps every core busy; the renderer then runs serially inside each task (no nested parallelism).
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads_)
     for (long p = 0; p < pairs; ++p) {
       Workspace& ws = workspaces_[omp_get_thread_num()];
-      costs[p] = keyframe_cost(T_model_world[p / K], static_cast<std::size_t>(p % K), &ws);
+      const std::size_t i = static_cast<std::size_t>(p) / K, k = static_cast<std::size_t>(p) % K;
+      costs[p] = keyframe_cost(pose(i, k), k, &ws);
     }
   } else {
     // Too few pairs to share out (one candidate, few keyframes): let the renderer parallelize over the image.
-    for (long p = 0; p < pairs; ++p) costs[p] = keyframe_cost(T_model_world[p / K], static_cast<std::size_t>(p % K), &workspaces_[0]);
+    for (long p = 0; p < pairs; ++p) {
+      const std::size_t i = static_cast<std::size_t>(p) / K, k = static_cast<std::size_t>(p) % K;
+      costs[p] = keyframe_cost(pose(i, k), k, &workspaces_[0]);
+    }
   }
-  std::vector<double> out(xs.size());
-  for (std::size_t i = 0; i < xs.size(); ++i) {
+  std::vector<double> out(candidates);
+  for (std::size_t i = 0; i < candidates; ++i) {
     double sum = 0;
     for (std::size_t k = 0; k < K; ++k) sum += costs[i * K + k];
     out[i] = std::isfinite(sum) ? sum / static_cast<double>(K) : std::numeric_limits<double>::infinity();
   }
   return out;
+}
+
+std::vector<double> EdgeObjective::evaluate(const std::vector<Eigen::VectorXd>& xs) const {
+  std::vector<Eigen::Isometry3d> T_model_world(xs.size());
+  for (std::size_t i = 0; i < xs.size(); ++i) T_model_world[i] = model_transform(xs[i]).inverse();
+  return mean_costs(xs.size(), [&](std::size_t i, std::size_t k) {
+    return T_model_world[i] * keyframes_[k].T_world_camera;
+  });
+}
+
+std::vector<double> EdgeObjective::evaluate_camera_poses(
+    const std::vector<std::vector<Eigen::Isometry3d>>& T_model_camera) const {
+  for (const auto& poses : T_model_camera)
+    if (poses.size() != keyframes_.size()) fail("internal error: a candidate's camera poses differ in number from the keyframes");
+  return mean_costs(T_model_camera.size(), [&](std::size_t i, std::size_t k) { return T_model_camera[i][k]; });
 }
 
 double EdgeObjective::evaluate_transform(const Eigen::Isometry3d& T_world_model) const {
@@ -138,14 +155,20 @@ std::vector<double> EdgeObjective::keyframe_costs(const Eigen::Isometry3d& T_wor
   const Eigen::Isometry3d T_model_world = T_world_model.inverse();
   std::vector<double> costs(keyframes_.size());
   parallel_for(static_cast<int>(keyframes_.size()), threads_, [&](int k) {
-    costs[k] = keyframe_cost(T_model_world, static_cast<std::size_t>(k), &workspaces_[omp_get_thread_num()]);
+    costs[k] = keyframe_cost(T_model_world * keyframes_[k].T_world_camera, static_cast<std::size_t>(k),
+                             &workspaces_[omp_get_thread_num()]);
   });
   return costs;
 }
 
 void EdgeObjective::render_keyframe(const Eigen::Isometry3d& T_world_model, std::size_t k, RenderResult* render,
                                     KeyframeFeatures* features) const {
-  renderer_.render(rays_, T_world_model.inverse() * keyframes_[k].T_world_camera, kRenderDepth | kRenderShading, render);
+  render_camera(T_world_model.inverse() * keyframes_[k].T_world_camera, render, features);
+}
+
+void EdgeObjective::render_camera(const Eigen::Isometry3d& T_model_camera, RenderResult* render,
+                                  KeyframeFeatures* features) const {
+  renderer_.render(rays_, T_model_camera, kRenderDepth | kRenderShading, render);
   cv::Mat lit;
   image_features(rendered_image(*render, &lit), needs_ | target_needs_ | kNeedEdges | kNeedBlurredEdges, features);
 }

@@ -63,11 +63,16 @@ class EdgeObjective {
   // Not reentrant: it reuses per-thread buffers across calls (the hot loop must not allocate).
   std::vector<double> evaluate(const std::vector<Eigen::VectorXd>& xs) const;
   double evaluate_transform(const Eigen::Isometry3d& T_world_model) const;
+  // The same loss with the keyframe cameras given per candidate: T_model_camera[i][k] is keyframe k's camera in
+  // the model frame for candidate i (a search that also moves the cameras: hand-eye and time-offset refinement).
+  std::vector<double> evaluate_camera_poses(const std::vector<std::vector<Eigen::Isometry3d>>& T_model_camera) const;
   // Each keyframe's loss at a transform (the quality report's per-frame scores); keyframes run in parallel.
   std::vector<double> keyframe_costs(const Eigen::Isometry3d& T_world_model) const;
   // Rendered features of keyframe k at a transform (for overlays and benchmarks).
   void render_keyframe(const Eigen::Isometry3d& T_world_model, std::size_t k, RenderResult* render,
                        KeyframeFeatures* features) const;
+  // The same from a camera pose in the model frame.
+  void render_camera(const Eigen::Isometry3d& T_model_camera, RenderResult* render, KeyframeFeatures* features) const;
   // Features (the `needs` bits) of an image of this objective's domain: depth in mm or intensity in [0, 1].
   void image_features(const cv::Mat& image, unsigned needs, KeyframeFeatures* out) const;
   // What the renderer must produce for this domain, and the image of a render the features come from: its depth,
@@ -91,7 +96,10 @@ class EdgeObjective {
     cv::Mat lit;  // colour domain: the render's intensity
     KeyframeFeatures features;
   };
-  double keyframe_cost(const Eigen::Isometry3d& T_model_world, std::size_t k, Workspace* ws) const;
+  double keyframe_cost(const Eigen::Isometry3d& T_model_camera, std::size_t k, Workspace* ws) const;
+  // Mean over keyframes of each candidate, pose(i, k) giving candidate i's keyframe-k camera in the model frame.
+  template <typename PoseOf>
+  std::vector<double> mean_costs(std::size_t candidates, const PoseOf& pose) const;
 
   const Renderer& renderer_;
   const Loss& loss_;

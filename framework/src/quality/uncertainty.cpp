@@ -69,28 +69,24 @@ std::vector<cv::Mat> tile_removed_masks(const cv::Mat& valid, int tiles) {
 
 std::vector<TransformParams> uncertainty_stencil(const TransformParams& h) { return make_stencil(h).points; }
 
-Matrix6d resolution_covariance(const EdgeObjective& objective, const CameraModel& camera,
-                               const Eigen::Isometry3d& T_result, const Eigen::Vector3d& pivot_model_mm,
-                               double edge_error_px) {
-  const Eigen::Translation3d to_pivot(pivot_model_mm);
-  const double h = 1e-4;  // rad and mm: small enough to be linear, large against rounding
-  Matrix6d F = Matrix6d::Zero();
-  long n = 0;
+Eigen::MatrixXd edge_information(const EdgeObjective& objective, const CameraModel& camera,
+                                 const std::vector<Eigen::Isometry3d>& T_model_camera, int n, double step,
+                                 const std::function<Eigen::Isometry3d(std::size_t, int, double)>& moved_camera,
+                                 long* pixels) {
+  Eigen::MatrixXd F = Eigen::MatrixXd::Zero(n, n);
+  long count = 0;
   RenderResult render;
   KeyframeFeatures features;
   const RayTable& rays = objective.rays();
-  for (std::size_t k = 0; k < objective.keyframes().size(); ++k) {
-    const Eigen::Isometry3d& B = objective.keyframes()[k].T_world_camera;
-    objective.render_keyframe(T_result, k, &render, &features);
-    const Eigen::Isometry3d T_model_camera = T_result.inverse() * B;
-    // Each parameter's ±h change of the model transform, as a map of camera-frame points of the result.
-    std::array<Eigen::Isometry3d, 12> moved;
-    for (int i = 0; i < 6; ++i)
-      for (int sign = 0; sign < 2; ++sign) {
-        TransformParams d = TransformParams::Zero();
-        d[i] = sign == 0 ? h : -h;
-        moved[2 * i + sign] = B.inverse() * T_result * to_pivot * transform_from_params(d) * to_pivot.inverse() * T_model_camera;
-      }
+  std::vector<Eigen::Isometry3d> moved(2 * static_cast<std::size_t>(n));
+  Eigen::VectorXd j(n);
+  for (std::size_t k = 0; k < T_model_camera.size(); ++k) {
+    objective.render_camera(T_model_camera[k], &render, &features);
+    // Each parameter's ±step change, as a map of camera-frame points of the result: a point fixed on the model,
+    // seen from the moved camera.
+    for (int i = 0; i < n; ++i)
+      for (int sign = 0; sign < 2; ++sign)
+        moved[2 * i + sign] = moved_camera(k, i, sign == 0 ? step : -step).inverse() * T_model_camera[k];
     const cv::Mat& z = render.depth_mm;
     for (int v = 1; v + 1 < z.rows; ++v)
       for (int u = 1; u + 1 < z.cols; ++u) {
@@ -105,20 +101,40 @@ Matrix6d resolution_covariance(const EdgeObjective& objective, const CameraModel
         const Eigen::Vector3f ray = rays.ray_camera[rays.index(u, v)];
         if (!(ray.z() > 0)) continue;
         const Eigen::Vector3d X = ray.cast<double>() * (zc / ray.z());
-        Eigen::Matrix<double, 6, 1> j;
         bool ok = true;
-        for (int i = 0; i < 6 && ok; ++i) {
+        for (int i = 0; i < n && ok; ++i) {
           Eigen::Vector2d p_plus, p_minus;
           ok = camera.project(moved[2 * i] * X, &p_plus) && camera.project(moved[2 * i + 1] * X, &p_minus);
-          j[i] = normal.dot(p_plus - p_minus) / (2 * h);
+          j[i] = normal.dot(p_plus - p_minus) / (2 * step);
         }
         if (!ok) continue;
         F += j * j.transpose();
-        ++n;
+        ++count;
       }
   }
+  if (count > 0) F /= static_cast<double>(count);
+  if (pixels) *pixels = count;
+  return F;
+}
+
+Matrix6d resolution_covariance(const EdgeObjective& objective, const CameraModel& camera,
+                               const Eigen::Isometry3d& T_result, const Eigen::Vector3d& pivot_model_mm,
+                               double edge_error_px) {
+  const Eigen::Translation3d to_pivot(pivot_model_mm);
+  const double h = 1e-4;  // rad and mm: small enough to be linear, large against rounding
+  std::vector<Eigen::Isometry3d> T_model_camera;
+  for (const auto& kf : objective.keyframes()) T_model_camera.push_back(T_result.inverse() * kf.T_world_camera);
+  long n = 0;
+  const Matrix6d F = edge_information(
+      objective, camera, T_model_camera, 6, h,
+      [&](std::size_t k, int i, double step) {
+        TransformParams d = TransformParams::Zero();
+        d[i] = step;
+        return (T_result * to_pivot * transform_from_params(d) * to_pivot.inverse()).inverse() *
+               objective.keyframes()[k].T_world_camera;
+      },
+      &n);
   if (n == 0) return Matrix6d::Constant(kInf);
-  F /= static_cast<double>(n);
   Eigen::SelfAdjointEigenSolver<Matrix6d> e(F);
   if (!(e.eigenvalues().minCoeff() > 1e-12 * e.eigenvalues().maxCoeff())) return Matrix6d::Constant(kInf);
   return edge_error_px * edge_error_px * F.inverse();

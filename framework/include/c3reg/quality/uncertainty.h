@@ -19,6 +19,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -66,6 +67,15 @@ UncertaintyEstimate estimate_uncertainty(const EdgeObjective& objective, const C
 Matrix6d resolution_covariance(const EdgeObjective& objective, const CameraModel& camera,
                                const Eigen::Isometry3d& T_result, const Eigen::Vector3d& pivot_model_mm,
                                double edge_error_px);
+
+// What resolution_covariance inverts, for any n parameters: the mean over the rendered edge pixels of every
+// keyframe of j·jᵀ, j the motion of the pixel across its edge (px) per unit of each parameter. T_model_camera[k]
+// is keyframe k's camera at the result, moved_camera(k, i, s) the same with parameter i moved by s (central
+// differences of ±step). *pixels receives the number of edge pixels (0: F is zero).
+Eigen::MatrixXd edge_information(const EdgeObjective& objective, const CameraModel& camera,
+                                 const std::vector<Eigen::Isometry3d>& T_model_camera, int n, double step,
+                                 const std::function<Eigen::Isometry3d(std::size_t, int, double)>& moved_camera,
+                                 long* pixels);
 
 // The arithmetic of the estimate, apart from the renders (so it can be checked on closed-form losses).
 // Stencil point p of step h: 0 is the centre; 1 + 2i and 2 + 2i are +h_i and −h_i along axis i; the 60 after
