@@ -1,6 +1,8 @@
 // `c3reg evaluate RESULT.yaml --gt GT.yaml`: the paper's equation 8 between a result and the ground truth, the
 // displacement of the mesh's vertices (mTRE, which does not depend on where the mesh's origin lies), and, when
-// the result reports an uncertainty, the error in its parameters against the reported standard deviations.
+// the result reports an uncertainty, the error in its parameters against the reported standard deviations. With a
+// gt.yaml that has the true cameras: every frame's camera error (the product a dataset user gets, including the
+// hand-eye X and the time offset the result used) and the errors of that X and offset.
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -13,8 +15,10 @@
 #include "c3reg/config.h"
 #include "c3reg/error.h"
 #include "c3reg/mesh.h"
+#include "c3reg/quality/camera_error.h"
 #include "c3reg/quality/quality_yaml.h"
 #include "c3reg/quality/registration_error.h"
+#include "c3reg/refinement_stage.h"
 #include "c3reg/transform.h"
 #include "c3reg/transform_file.h"
 #include "commands.h"
@@ -74,6 +78,49 @@ void add_evaluate_command(CLI::App& app, Action* action) {
         out.number("mtre_mean_mm", d.mean_mm, 4);
         out.number("mtre_rms_mm", d.rms_mm, 4);
         out.number("mtre_max_mm", d.max_mm, 4);
+      }
+      // The product: every frame's camera in the model frame, against the truth's (synthetic sequences).
+      const YAML::Node gt_yaml = c3reg::load_yaml_file(*gt, "ground truth");
+      const std::vector<Eigen::Isometry3d> truth = c3reg::truth_camera_poses(gt_yaml, *gt);
+      if (!truth.empty()) {
+        auto print = [&](const std::string& prefix, const c3reg::CameraPoseErrors& errors) {
+          for (const auto& [name, values] : {std::pair{"camera_rotation_error", &errors.rotation_deg},
+                                             std::pair{"camera_translation_error", &errors.translation_mm}}) {
+            const std::string unit = values == &errors.rotation_deg ? "_deg" : "_mm";
+            out.number(prefix + name + "_median" + unit, c3reg::quantile(*values, 0.5), 4);
+            out.number(prefix + name + "_p95" + unit, c3reg::quantile(*values, 0.95), 4);
+            out.number(prefix + name + "_max" + unit, c3reg::quantile(*values, 1.0), 4);
+          }
+        };
+        const int frames = static_cast<int>(truth.size());
+        print("", c3reg::camera_pose_errors(truth, c3reg::result_camera_poses(result_yaml, *result, frames)));
+        // A refined result also says what the model-only stages gave, with the config's X and offset.
+        if (result_yaml["refinement"] && result_yaml["refinement"]["model_only_transform"]) {
+          YAML::Node model_only = YAML::Clone(result_yaml);
+          model_only.remove("refinement");
+          model_only["final_transform"] = result_yaml["refinement"]["model_only_transform"];
+          print("model_only_", c3reg::camera_pose_errors(truth, c3reg::result_camera_poses(model_only, *result, frames)));
+        }
+      }
+      // The hand-eye X and the pose-log offset the result used (refined, or its config's), against the truth.
+      if (gt_yaml["hand_eye_X_row_major"] && gt_yaml["pose_start_time_s"] && result_yaml["config"] &&
+          result_yaml["config"]["sequence"]) {
+        const YAML::Node seq = result_yaml["config"]["sequence"];
+        c3reg::HandEye used;
+        double pose_start = 0;
+        try {
+          used.X = c3reg::isometry_from_row_major(seq["X"].as<std::vector<double>>(), *result + ": config.sequence.X");
+          pose_start = seq["pose_start_time_s"].as<double>();
+        } catch (const YAML::Exception&) {
+          c3reg::fail(*result + ": config.sequence: expected X (16 numbers) and pose_start_time_s");
+        }
+        c3reg::read_refined_sequence(result_yaml, *result, &used, &pose_start);
+        const Eigen::Isometry3d X_true = c3reg::isometry_from_row_major(
+            gt_yaml["hand_eye_X_row_major"].as<std::vector<double>>(), *gt + ": hand_eye_X_row_major");
+        const Eigen::Isometry3d d = X_true.inverse() * used.X;
+        out.number("hand_eye_rotation_error_deg", Eigen::AngleAxisd(d.linear()).angle() * 180 / 3.14159265358979323846, 4);
+        out.number("hand_eye_translation_error_mm", d.translation().norm(), 4);
+        out.number("time_offset_error_s", pose_start - gt_yaml["pose_start_time_s"].as<double>(), 5);
       }
       c3reg::ReportedUncertainty u;
       if (c3reg::read_reported_uncertainty(result_yaml, *result, &u)) {

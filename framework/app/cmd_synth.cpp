@@ -64,6 +64,11 @@ void add_synth_commands(CLI::App& app, Action* action) {
   sequence->add_option("--specular", sa->specular_strength, "Height of the mucosa's highlights (0 = matte)")->capture_default_str()->check(CLI::Range(0.0, 10.0));
   sequence->add_option("--fps", sa->frame_rate_hz, "Video frame rate (Hz)")->capture_default_str()->check(CLI::Range(1.0, 1000.0));
   sequence->add_option("--time-offset", sa->time_offset_s, "Shift of the pose log against the video (s)")->capture_default_str();
+  auto handeye_error = std::make_shared<std::vector<double>>(std::vector<double>{0, 0});
+  sequence->add_option("--handeye-error", *handeye_error,
+                       "DEG,MM: the config's hand-eye X is off from the truth (kept in gt.yaml) by a rotation of DEG "
+                       "about a random axis and a translation of MM in a random direction, both in the camera frame")
+      ->delimiter(',')->expected(2)->capture_default_str()->check(CLI::Range(0.0, 90.0));
   sequence->add_option("--scale", sa->image_scale, "Image scale (1 = 1350x1080)")->capture_default_str()->check(CLI::Range(0.05, 1.0));
   sequence->add_option("--speed", sa->speed_mm_s, "Camera speed along the lumen (mm/s)")->capture_default_str()->check(CLI::Range(0.1, 100.0));
   sequence->add_option("--stop-go", sa->stop_go_period_s,
@@ -89,8 +94,9 @@ void add_synth_commands(CLI::App& app, Action* action) {
   sequence->add_option("--video", *video,
                        "Also write the frames as one video file (.mkv: FFV1, lossless; .avi: MJPG; .mp4: MPEG-4), "
                        "for sequence.video in place of rgb_folder");
-  sequence->callback([action, sa, trajectory, plugin_paths, seed, rotation_range, translation_range, pivot, video]() {
-    *action = [sa, trajectory, plugin_paths, seed, rotation_range, translation_range, pivot, video]() {
+  sequence->callback([action, sa, trajectory, plugin_paths, seed, rotation_range, translation_range, pivot, video,
+                      handeye_error]() {
+    *action = [sa, trajectory, plugin_paths, seed, rotation_range, translation_range, pivot, video, handeye_error]() {
       c3reg::Registry& registry = loaded_registry(*plugin_paths);
       if (!video->empty())  // a video it could not write is refused before the work
         c3reg::check_video_writable(*video, c3reg::synth::synthetic_frame_size(registry, sa->image_scale),
@@ -99,6 +105,8 @@ void add_synth_commands(CLI::App& app, Action* action) {
         if ((*range)[0] > (*range)[1])
           c3reg::fail("synth sequence: a --perturb-* range is MIN,MAX with MIN <= MAX, not " +
                       c3reg::number_text((*range)[0]) + "," + c3reg::number_text((*range)[1]));
+      sa->handeye_error_deg = (*handeye_error)[0];
+      sa->handeye_error_mm = (*handeye_error)[1];
       sa->perturb_rotation_min_deg = (*rotation_range)[0];
       sa->perturb_rotation_max_deg = (*rotation_range)[1];
       sa->perturb_translation_min_mm = (*translation_range)[0];

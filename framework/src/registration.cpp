@@ -5,6 +5,7 @@
 #include <omp.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <iomanip>
 #include <list>
@@ -21,6 +22,7 @@
 #include "c3reg/pose_log.h"
 #include "c3reg/progress.h"
 #include "c3reg/quality/quality_yaml.h"
+#include "c3reg/refinement_stage.h"
 #include "c3reg/registration_inputs.h"
 #include "c3reg/sequence_inputs.h"
 #include "c3reg/stage_candidates.h"
@@ -81,6 +83,9 @@ void describe_registration(const RunConfig& run, const std::string& out_dir, std
         << run.optimizer_stages[stage].name << "', box +-" << number_text(half[0], 4) << " rad, +-"
         << number_text(half[3], 4) << " mm" << (stage > 0 ? " about the previous stage's result" : "") << "\n";
   }
+  if (run.registration.refine != "model")
+    log << "  then refinement: " << run.registration.refine << " over " << run.registration.refine_keyframes
+        << " keyframes from the first to the last frame, optimizer '" << run.optimizer_stages.back().name << "'\n";
   log << "nothing was run or written\n";
 }
 
@@ -267,6 +272,43 @@ Eigen::Isometry3d run_registration(const RunConfig& run, const Registry& registr
   if (!stage_meshes.empty()) in.renderer->set_mesh(*in.mesh);
   // Both losses at the finest stage's scale, so they can be compared (each stage's loss is at its own scale).
   loss_initial = last_objective->evaluate_transform(T_initial);
+
+  // The joint refinement of the model with the hand-eye X and the time offset. Everything after it (the loss, the
+  // uncertainty, the frame scores, the overlays) sees the cameras it refined.
+  HandEye hand_eye = seq.hand_eye;
+  double pose_start_time_s = seq.pose_start_time_s;
+  std::unique_ptr<CameraRefinementResult> refinement;
+  if (run.registration.refine != "model") {
+    const int refine_stage = static_cast<int>(n_stages) + 1;
+    auto on_generation = [&](const GenerationReport& r) {
+      // generations.csv's d_* columns: the refinement's model part (its box's first six coordinates, always the
+      // model's), about the model-only result and its own pivot.
+      TransformParams refine_half;
+      refine_half << Eigen::Vector3d::Constant(run.registration.refine_rotation_bound_rad),
+          Eigen::Vector3d::Constant(run.registration.refine_translation_bound_mm);
+      GenerationRow row{refine_stage - 1, r, r.best_x.head<6>().cwiseProduct(refine_half)};
+      rows.push_back(row);
+      if (options.quiet || r.generation % 10 != 0) return;
+      log << "refinement: generation " << r.generation << ", " << r.evaluations << " evaluations, best "
+          << number_text(r.best_value, 8) << ", sigma " << number_text(r.sigma, 3) << "\n" << std::flush;
+    };
+    refinement = std::make_unique<CameraRefinementResult>(refine_cameras(run, registry, in, T_current, log, on_generation));
+    const CameraRefinementResult& r = *refinement;
+    log << "refinement done: " << stop_reason_name(r.result.stop_reason) << ", " << r.result.evaluations
+        << " evaluations, " << number_text(r.wall_time_s, 3) << " s, loss " << number_text(r.loss_before, 8) << " -> "
+        << number_text(r.loss_after, 8) << "\n";
+    for (int i = 6; i < kJointParams; ++i)
+      if (r.searched[i])
+        log << "  " << joint_param_name(i) << " " << number_text(joint_param_display(i, r.best[i]), 4) << " +- "
+            << number_text(joint_param_display(i, r.sigma[i]), 3) << " " << joint_param_unit(i) << "\n";
+    hand_eye = r.applied.hand_eye;
+    pose_start_time_s += r.applied.time_offset_s;
+    T_current = r.applied.T_world_model;
+    for (std::size_t k = 0; k < keyframes.size(); ++k)
+      in.T_world_camera[k] = camera_pose_from_robot(
+          hand_eye, in.pose_log->at(pose_start_time_s + keyframes[k] / seq.frame_rate_hz));
+    last_objective = make_stage_objective(run, in, n_stages - 1, T_current, stages.back().half_range);
+  }
   loss_final = last_objective->evaluate_transform(T_current);
 
   // The quality report: how well the loss pins the result down, how every frame aligns, and the verdict.
@@ -286,7 +328,7 @@ Eigen::Isometry3d run_registration(const RunConfig& run, const Registry& registr
     std::vector<Eigen::Isometry3d> frame_poses;
     for (int f = 0; f < in.num_frames; f += run.quality.frame_stride) {
       frames.push_back(f);
-      frame_poses.push_back(camera_pose_from_robot(seq.hand_eye, in.pose_log->at(seq.frame_time_s(f))));
+      frame_poses.push_back(camera_pose_from_robot(hand_eye, in.pose_log->at(pose_start_time_s + f / seq.frame_rate_hz)));
     }
     frame_scores = std::make_unique<FrameScores>(score_frames(
         *in.renderer, *in.loss, in.camera, in.mask, run.edges, in.domain, run.quality.frame_scale, frames, keyframes,
@@ -296,8 +338,22 @@ Eigen::Isometry3d run_registration(const RunConfig& run, const Registry& registr
   for (std::size_t i = 0; i < stages.size(); ++i)
     outcomes.push_back({static_cast<int>(i + 1), stages[i].scale, stages[i].width_px, stages[i].height_px,
                         stages[i].best_unit, stages[i].recentres, stop_reason_name(stages[i].result.stop_reason)});
-  const Verdict verdict = judge_registration(outcomes, uncertainty.get(), frame_scores.get(), loss_initial, loss_final,
-                                             run.registration, run.quality);
+  Verdict verdict = judge_registration(outcomes, uncertainty.get(), frame_scores.get(), loss_initial, loss_final,
+                                       run.registration, run.quality);
+  if (refinement) {
+    // A refined parameter at a face of its box was stopped by the box, not by the loss: the truth may lie beyond.
+    std::string faces;
+    for (int i = 0; i < kJointParams; ++i)
+      if (refinement->searched[i] && refinement->half_range[i] > 0 &&
+          std::abs(refinement->best[i]) > run.registration.face_fraction * refinement->half_range[i])
+        faces += (faces.empty() ? "" : ", ") + joint_param_name(i);
+    if (!faces.empty()) {
+      verdict.findings.push_back({"refinement_at_face", "the refinement ended at a face of its box (" + faces +
+                                                            "): widen registration.refine_*_bound_* or check the "
+                                                            "calibration and sync it started from"});
+      verdict.status = "check";
+    }
+  }
   const double quality_time_s = seconds_since(t_quality);
   log << "verdict: " << verdict.status << "\n";
   for (const auto& f : verdict.findings) log << "  " << f.kind << ": " << f.text << "\n";
@@ -355,6 +411,7 @@ Eigen::Isometry3d run_registration(const RunConfig& run, const Registry& registr
   result["verdict"] = verdict_yaml(verdict);
   if (uncertainty) result["uncertainty"] = uncertainty_yaml(*uncertainty, *in.mesh);
   if (frame_scores) result["frame_scores"] = frame_scores_yaml(*frame_scores);
+  if (refinement) result["refinement"] = refinement_yaml(*refinement, seq);
   result["quality_time_s"] = quality_time_s;
   result["config"] = resolved_config_yaml(run);
   AtomicFile result_file(join_path(staged.path(), "result.yaml"));

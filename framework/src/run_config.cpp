@@ -115,7 +115,25 @@ const std::vector<SectionSpec>& framework_sections() {
                           "a stage whose result lies beyond this fraction of a bound ended at a face of its box"),
         ParamSpec::Int("face_recentres", 2, 0, 20,
                        "a stage that ends at a face is run again about its result, with the same bounds, up to this "
-                       "many times (a start outside the box, as a careless manual alignment gives)")}},
+                       "many times (a start outside the box, as a careless manual alignment gives)"),
+        ParamSpec::Choice("refine", "model", {"model", "model+handeye", "model+time_offset", "model+handeye+time_offset"},
+                          "what the registration refines: the model transform alone, or after its stages, jointly "
+                          "with the hand-eye X and/or the pose-log time offset (sequence.pose_start_time_s), over "
+                          "keyframes spread through the whole video; result.yaml's refinement section has the refined "
+                          "X and offset, their uncertainty and what the trajectory cannot observe, and rendergt uses them"),
+        ParamSpec::Int("refine_keyframes", 12, 3, 10000, "keyframes of the joint refinement, evenly from first to last frame"),
+        ParamSpec::Double("refine_scale", 0, 0, 1, "", "image scale of the joint refinement; 0 = the last stage's"),
+        ParamSpec::Double("refine_rotation_bound_rad", 0.035, 1e-6, 0.5, "rad",
+                          "± bound of the joint refinement's angles: the model's about its result, the hand-eye "
+                          "correction's about the config's X"),
+        ParamSpec::Double("refine_translation_bound_mm", 3, 1e-6, 100, "mm",
+                          "± bound of the joint refinement's translations (model and hand-eye correction)"),
+        ParamSpec::Double("refine_time_bound_s", 0.2, 1e-6, 10, "s",
+                          "± bound of the time offset about sequence.pose_start_time_s (after c3reg sync)"),
+        ParamSpec::Double("refine_min_observable", 0.1, 0, 1, "",
+                          "a hand-eye or time parameter whose effect on the keyframe cameras the other parameters "
+                          "reproduce but for this fraction is not observable from the trajectory: it is kept at the "
+                          "config's value, and the result says so")}},
       {"quality",
        "the quality report of every registration: uncertainty, per-frame alignment scores and a verdict",
        {ParamSpec::Bool("uncertainty", true,
@@ -284,6 +302,13 @@ RunConfig resolve_run_config(Config config, const Registry& registry) {
   run.registration.candidates = static_cast<int>(reg.get_int("candidates"));
   run.registration.face_fraction = reg.get_double("face_fraction");
   run.registration.face_recentres = static_cast<int>(reg.get_int("face_recentres"));
+  run.registration.refine = reg.get_string("refine");
+  run.registration.refine_keyframes = static_cast<int>(reg.get_int("refine_keyframes"));
+  run.registration.refine_scale = reg.get_double("refine_scale");
+  run.registration.refine_rotation_bound_rad = reg.get_double("refine_rotation_bound_rad");
+  run.registration.refine_translation_bound_mm = reg.get_double("refine_translation_bound_mm");
+  run.registration.refine_time_bound_s = reg.get_double("refine_time_bound_s");
+  run.registration.refine_min_observable = reg.get_double("refine_min_observable");
 
   Params q = section("quality");
   run.quality.uncertainty = q.get_bool("uncertainty");

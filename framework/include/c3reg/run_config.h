@@ -53,6 +53,17 @@ struct RegistrationSettings {
   std::string pivot = "cameras";      // RotationPivot name: "cameras" or "seen" (edge_objective.h)
   double face_fraction = 0.95;        // |x_i| beyond this fraction of the bound: the stage ended at a face
   int face_recentres = 2;             // re-runs of a stage about its result when it ends at a face
+  // After the model-only stages, optionally a joint search of the model transform with the hand-eye X and the
+  // pose-log time offset (camera_refinement.h, refinement_stage.h).
+  std::string refine = "model";       // "model" (none) | "model+handeye" | "model+time_offset" | "model+handeye+time_offset"
+  int refine_keyframes = 12;          // spread over the whole video: drift shows only across time
+  double refine_scale = 0;            // image scale of the joint search; 0 = the last stage's
+  double refine_rotation_bound_rad = 0.035;  // ± of the model's and the hand-eye correction's angles
+  double refine_translation_bound_mm = 3;    // ± of their translations
+  double refine_time_bound_s = 0.2;          // ± of the time offset
+  double refine_min_observable = 0.1;        // a camera parameter less observable than this is kept, not searched
+  bool refines_handeye() const { return refine.find("handeye") != std::string::npos; }
+  bool refines_time_offset() const { return refine.find("time_offset") != std::string::npos; }
 };
 
 // The quality report (framework/include/c3reg/quality/): what says whether a registration can be trusted.

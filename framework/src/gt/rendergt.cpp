@@ -28,6 +28,7 @@
 #include "c3reg/pose_log.h"
 #include "c3reg/progress.h"
 #include "c3reg/ray_table.h"
+#include "c3reg/refinement_stage.h"
 #include "c3reg/renderer.h"
 #include "c3reg/sequence_inputs.h"
 #include "c3reg/transform.h"
@@ -178,14 +179,24 @@ RenderGtReport run_rendergt(const RunConfig& run, const Registry& registry, cons
 
   // Inputs, all checked before anything is written.
   Eigen::Isometry3d T_world_model;
+  HandEye hand_eye = seq.hand_eye;
+  double pose_start_time_s = seq.pose_start_time_s;
+  bool refined = false;
   std::string transform_source;
   if (options.transform_path.empty()) {
     T_world_model = transform_from_params(seq.initial_transform);
     transform_source = run.config.path() + " (sequence.initial_transform)";
   } else {
     std::string key;
-    T_world_model = read_transform_file(options.transform_path, {"final_transform", "ground_truth_transform"}, &key);
+    const YAML::Node file = load_yaml_file(options.transform_path, "transform file");
+    T_world_model = transform_in_yaml(file, options.transform_path, {"final_transform", "ground_truth_transform"}, &key);
     transform_source = options.transform_path + " (" + key + ")";
+    // A registration that refined the hand-eye X and the time offset found its transform for those, not for the
+    // config's: the cameras must come from the same three.
+    if (key == "final_transform" && read_refined_sequence(file, options.transform_path, &hand_eye, &pose_start_time_s)) {
+      refined = true;
+      transform_source += " with its refined hand-eye X and pose_start_time_s " + number_text(pose_start_time_s, 10) + " s";
+    }
   }
   std::shared_ptr<const CameraModel> camera = registry.create<CameraModel>(run.camera.name, run.camera.params);
   auto renderer = registry.create<Renderer>(run.renderer.name, run.renderer.params);
@@ -195,18 +206,24 @@ RenderGtReport run_rendergt(const RunConfig& run, const Registry& registry, cons
   std::vector<Eigen::Isometry3d> T_model_camera(num_frames);
   const Eigen::Isometry3d T_model_world = T_world_model.inverse();
   for (int f = 0; f < num_frames; ++f) {
-    const double t = seq.frame_time_s(f);
+    const double t = pose_start_time_s + f / seq.frame_rate_hz;
     if (!(t >= pose_log.first_time_s() && t <= pose_log.last_time_s()))
       fail(pose_log.path() + ": does not cover frame " + std::to_string(f) + " of " + std::to_string(num_frames) +
            " (t = " + number_text(t, 10) + " s): the log spans [" + number_text(pose_log.first_time_s(), 10) + ", " +
-           number_text(pose_log.last_time_s(), 10) + "] s and the frames need [" + number_text(seq.frame_time_s(0), 10) +
-           ", " + number_text(seq.frame_time_s(num_frames - 1), 10) +
-           "] s (sequence.pose_start_time_s + frame / frame_rate_hz); every frame needs a pose");
-    T_model_camera[f] = T_model_world * camera_pose_from_robot(seq.hand_eye, pose_log.at(t));
+           number_text(pose_log.last_time_s(), 10) + "] s and the frames need [" + number_text(pose_start_time_s, 10) +
+           ", " + number_text(pose_start_time_s + (num_frames - 1) / seq.frame_rate_hz, 10) + "] s (" +
+           (refined ? "the result's refined pose_start_time_s" : "sequence.pose_start_time_s") +
+           " + frame / frame_rate_hz); every frame needs a pose");
+    T_model_camera[f] = T_model_world * camera_pose_from_robot(hand_eye, pose_log.at(t));
   }
   const cv::Mat mask = load_sequence_mask(seq, W, H);
   const YAML::Node resolved = resolved_config_yaml(run);
-  const YAML::Node settings = render_settings(run, resolved, T_world_model, num_frames, options);
+  YAML::Node settings = render_settings(run, resolved, T_world_model, num_frames, options);
+  if (refined) {
+    // A resume must not mix frames of two calibrations.
+    settings["refined_hand_eye_X_row_major"] = flow_list(matrix_row_major(hand_eye.X));
+    settings["refined_pose_start_time_s"] = pose_start_time_s;
+  }
   std::vector<std::string> inputs = sequence_input_paths(run);
   inputs.push_back(options.transform_path);
   refuse_output_over_inputs(out_dir, inputs);

@@ -188,6 +188,43 @@ void uncertainty_section(HtmlWriter* page, const YAML::Node& result, const std::
                          ".");
 }
 
+// A list's scalars, comma-separated ("" for a node that is none).
+std::string list_text(const YAML::Node& node) {
+  std::string out;
+  if (node && node.IsSequence())
+    for (const auto& item : node) out += (out.empty() ? "" : ", ") + scalar_text(item);
+  return out;
+}
+
+// Only for a registration that refined the hand-eye X or the time offset (registration.refine).
+void refinement_section(HtmlWriter* page, const YAML::Node& result, const std::string& file) {
+  const YAML::Node r = result["refinement"];
+  if (!r || !r["parameters"]) return;
+  page->element("h2", "Hand-eye and time-offset refinement");
+  page->element("p", "Refined: " + list_text(r["refined"]) + " over keyframes " + list_text(r["keyframes"]) +
+                         " at scale " + number_cell(r["scale"], file, "refinement.scale") + "; loss " +
+                         number_cell(r["loss_before"], file, "refinement.loss_before", 8) + " before, " +
+                         number_cell(r["loss_after"], file, "refinement.loss_after", 8) + " after; " +
+                         number_cell(r["wall_time_s"], file, "refinement.wall_time_s", 3) + " s.");
+  if (r["not_observable"] && r["not_observable"].size() > 0)
+    page->note("Not observable from this trajectory, kept at the config's value: " + list_text(r["not_observable"]) +
+               ". The model transform takes up what they would change.");
+  std::vector<std::vector<std::string>> rows;
+  for (const auto& kv : r["parameters"]) {
+    const std::string name = kv.first.as<std::string>();
+    if (name.rfind("model_", 0) == 0) continue;  // the model's change is the transform section's
+    const YAML::Node p = kv.second;
+    const bool searched = scalar_text(p["searched"]) == "true";
+    const std::string at = "refinement.parameters." + name;
+    rows.push_back({name, scalar_text(p["unit"]), number_cell(p["change"], file, at + ".change", 4),
+                    searched ? number_cell(p["sigma"], file, at + ".sigma", 3) : "not searched",
+                    number_cell(p["observable_fraction"], file, at + ".observable_fraction", 3)});
+  }
+  page->table({"parameter", "unit", "change", "sigma", "observable fraction"}, rows);
+  page->element("p", "Refined pose_start_time_s: " + number_cell(r["pose_start_time_s"], file, "refinement.pose_start_time_s", 10) +
+                         " s. rendergt --transform result.yaml renders with the refined X and offset.");
+}
+
 void legend(HtmlWriter* page) {
   page->open("p");
   page->text("Legend:");
@@ -282,6 +319,7 @@ void registration_sections(HtmlWriter* page, const std::string& dir) {
     transform_section(page, result, file);
     stages_section(page, result, file, dir, loss_name);
     uncertainty_section(page, result, file);
+    refinement_section(page, result, file);
     overlays_section(page, result, dir, scores.get());
     frame_scores_section(page, result, file, dir, scores.get(), loss_name);
   } catch (const YAML::Exception& e) {

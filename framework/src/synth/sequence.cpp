@@ -29,6 +29,7 @@
 #include "c3reg/synth/centerline.h"
 #include "c3reg/synth/phantom.h"
 #include "c3reg/transform.h"
+#include "c3reg/transform_file.h"
 #include "c3reg/version.h"
 #include "rng.h"
 
@@ -217,6 +218,21 @@ void synthesize_sequence(const SequenceSynthSettings& s, const Registry& registr
     perturb[i] = draw.signed_magnitude(s.perturb_rotation_min_deg, s.perturb_rotation_max_deg) * kPi / 180;
   for (int i = 3; i < 6; ++i) perturb[i] = draw.signed_magnitude(s.perturb_translation_min_mm, s.perturb_translation_max_mm);
   // T_initial is composed once the seen region is known (after the frames are rendered).
+  // The calibration error, from a draw of its own so that sequences without one stay as they were.
+  HandEye he_config = he;
+  Eigen::Isometry3d E_handeye_error = Eigen::Isometry3d::Identity();
+  if (s.handeye_error_deg > 0 || s.handeye_error_mm > 0) {
+    Draw he_draw(s.seed * 0xBF58476D1CE4E5B9ull + 29);
+    auto direction = [&he_draw]() {
+      Eigen::Vector3d d;
+      do d = Eigen::Vector3d(he_draw.uniform(-1, 1), he_draw.uniform(-1, 1), he_draw.uniform(-1, 1));
+      while (d.norm() < 0.1 || d.norm() > 1);
+      return d.normalized();
+    };
+    E_handeye_error.linear() = Eigen::AngleAxisd(s.handeye_error_deg * kPi / 180, direction()).toRotationMatrix();
+    E_handeye_error.translation() = s.handeye_error_mm * direction();
+    he_config.X = he.X * E_handeye_error;
+  }
 
   std::vector<double> pose_times;
   std::vector<Eigen::Isometry3d> robot_poses;
@@ -300,7 +316,12 @@ void synthesize_sequence(const SequenceSynthSettings& s, const Registry& registr
                                              ? Eigen::Vector3d(seen_sum_model_mm / seen_count)
                                              : Eigen::Vector3d::Zero();
   const Eigen::Translation3d to_pivot(pivot_model_mm);
-  const Eigen::Isometry3d T_initial = T_gt * to_pivot * transform_from_params(perturb) * to_pivot.inverse();
+  // With a calibration error the config's cameras are G · B · E (camera_refinement.h), and the model transform that
+  // fits them best is G · T_gt: a manual alignment, done through those cameras, is off from that, not from T_gt.
+  const Eigen::Isometry3d G = he_config.X.isApprox(he.X, 0)
+                                  ? Eigen::Isometry3d::Identity()  // exactly: sequences without an error stay as they were
+                                  : Eigen::Isometry3d(he.B_cal * E_handeye_error.inverse() * he.B_cal.inverse());
+  const Eigen::Isometry3d T_initial = G * T_gt * to_pivot * transform_from_params(perturb) * to_pivot.inverse();
 
   auto row_major = [](const Eigen::Isometry3d& T) { return flow_list(matrix_row_major(T)); };
   TransformParams p_init = params_from_transform(T_initial), p_gt = params_from_transform(T_gt);
@@ -314,7 +335,7 @@ void synthesize_sequence(const SequenceSynthSettings& s, const Registry& registr
   seq["frame_rate_hz"] = s.frame_rate_hz;
   seq["pose_start_time_s"] = pose_start_time_s;
   seq["num_frames"] = s.frames;
-  seq["X"] = row_major(he.X);
+  seq["X"] = row_major(he_config.X);
   seq["A_cal"] = row_major(he.A_cal);
   seq["B_cal"] = row_major(he.B_cal);
   seq["initial_transform"] = flow_list(std::vector<double>(p_init.data(), p_init.data() + 6));
@@ -340,6 +361,10 @@ void synthesize_sequence(const SequenceSynthSettings& s, const Registry& registr
          << ", trajectory " << (s.trajectory == TrajectoryType::Simple ? "simple" : s.trajectory == TrajectoryType::Moderate ? "moderate" : "complex")
          << (s.stop_go_period_s > 0 ? " (stop-and-go, period " + number_text(s.stop_go_period_s) + " s)" : "")
          << ", texture " << s.texture << ", specular " << number_text(s.specular_strength)
+         << (s.time_offset_s != 0 ? ", pose log shifted by " + number_text(s.time_offset_s) + " s" : "")
+         << (s.handeye_error_deg > 0 || s.handeye_error_mm > 0
+                 ? ", X off by " + number_text(s.handeye_error_deg) + " deg and " + number_text(s.handeye_error_mm) + " mm"
+                 : "")
          << ".\n# The ground truth is in gt.yaml, which registration never reads.\n";
   AtomicFile config_file(join_path(dir, "config.yaml"));
   config_file.write(header.str() + yaml_text(config));
@@ -355,9 +380,15 @@ void synthesize_sequence(const SequenceSynthSettings& s, const Registry& registr
   init["matrix_row_major"] = row_major(T_initial);
   gt["initial_transform"] = init;
   gt["perturbation_params"] = flow_list(std::vector<double>(perturb.data(), perturb.data() + 6));
-  // T_initial = T_gt · P · D(perturbation_params) · P⁻¹, P the translation to this point (model frame, mm).
+  // T_initial = G · T_gt · P · D(perturbation_params) · P⁻¹, P the translation to this point (model frame, mm), G
+  // the identity unless --handeye-error (then B_cal · E⁻¹ · B_cal⁻¹, E = hand_eye_error).
   gt["perturbation_pivot_model_mm"] = flow_list(std::vector<double>(pivot_model_mm.data(), pivot_model_mm.data() + 3));
   gt["perturbation_pivot"] = s.perturb_pivot == SequenceSynthSettings::PerturbPivot::SeenRegion ? "seen_region" : "model_origin";
+  // What registration takes on trust and may refine: the true hand-eye X (the config's is X · hand_eye_error) and
+  // the true pose-log time of frame 0 (the config's is what it would be without --time-offset).
+  gt["hand_eye_X_row_major"] = row_major(he.X);
+  gt["hand_eye_error"] = transform_yaml(E_handeye_error);
+  gt["pose_start_time_s"] = pose_start_time_s + s.time_offset_s;
   gt["seed"] = static_cast<long>(s.seed);
   gt["machine"] = machine_summary();
   gt["c3reg_version"] = C3REG_VERSION;

@@ -31,6 +31,10 @@ struct SequenceSynthSettings {
   double specular_strength = 0.6;
   double frame_rate_hz = 30, pose_rate_hz = 63;
   double time_offset_s = 0;    // shift of the pose log against the video (what `c3reg sync` must find)
+  // An error in the hand-eye calibration: the config's X is the true X times a rigid error of this rotation (about
+  // a random axis through the camera) and translation (a random direction, camera frame), as a calibration that is
+  // slightly off gives; gt.yaml keeps the true X. 0, 0 = the config holds the truth.
+  double handeye_error_deg = 0, handeye_error_mm = 0;
   double image_scale = 1;      // 1 = the Olympus CF-HQ190L's 1350x1080
   double start_mm = -1;        // arc length where the camera starts; -1 = chosen from the seed
   double speed_mm_s = 6;       // along the lumen (the mean, with a stop-and-go profile)
