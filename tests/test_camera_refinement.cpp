@@ -9,6 +9,7 @@
 
 #include "c3reg/camera_refinement.h"
 #include "c3reg/config.h"
+#include "c3reg/gt/pose_file.h"
 #include "c3reg/hand_eye.h"
 #include "c3reg/pose_log.h"
 #include "c3reg/quality/camera_error.h"
@@ -127,10 +128,18 @@ TEST_CASE("camera refinement: a trajectory that turns about all three axes at a 
     INFO(c3reg::joint_param_name(i));
     CHECK(o.fraction[i] > 0.1);
   }
-  // Not searching a parameter (registration.refine without it) leaves it out of every other's comparison.
+  // Not searching a parameter (registration.refine without it) leaves it out of every other's comparison: what
+  // the time offset could take up of the translations along the way is then theirs alone.
   std::vector<bool> no_time(c3reg::kJointParams, true);
   no_time[12] = false;
-  CHECK(c3reg::observable_fractions(J, no_time)[12] == 0);
+  const std::vector<double> without = c3reg::observable_fractions(J, no_time);
+  CHECK(without[12] == 0);
+  bool some_gained = false;
+  for (int i = 0; i < 12; ++i) {
+    CHECK(without[i] >= o.fraction[i] - 1e-12);
+    some_gained = some_gained || without[i] > o.fraction[i] + 1e-3;
+  }
+  CHECK(some_gained);
 }
 
 TEST_CASE("camera pose errors: a known rotation and shift of every frame, and quantiles of the frames",
@@ -252,4 +261,19 @@ TEST_CASE("register: refine=model+handeye+time_offset reports the refined X and 
   const YAML::Node record = YAML::LoadFile(out / "gt/rendergt.yaml");
   CHECK(record["transform_source"].as<std::string>().find("refined hand-eye X") != std::string::npos);
   CHECK(record["settings"]["refined_pose_start_time_s"].as<double>() == Approx(r["pose_start_time_s"].as<double>()));
+  // The ground truth's cameras are the ones evaluate judges: final_transform with the refined X and offset, and
+  // not the config's (which differ by the calibration change G and the time shift).
+  const std::vector<Eigen::Isometry3d> rendered = c3reg::gt::read_c3vd_pose_file(out / "gt/pose.txt");
+  const std::vector<Eigen::Isometry3d> judged = c3reg::result_camera_poses(result, out / "r/result.yaml", 30);
+  YAML::Node unrefined = YAML::Clone(result);
+  unrefined.remove("refinement");
+  const std::vector<Eigen::Isometry3d> config_cameras = c3reg::result_camera_poses(unrefined, out / "r/result.yaml", 30);
+  REQUIRE(rendered.size() == 30);
+  double worst = 0, config_worst = 0;
+  for (int f = 0; f < 30; ++f) {
+    worst = std::max(worst, (rendered[f].matrix() - judged[f].matrix()).cwiseAbs().maxCoeff());
+    config_worst = std::max(config_worst, (rendered[f].matrix() - config_cameras[f].matrix()).cwiseAbs().maxCoeff());
+  }
+  CHECK(worst < 1e-3);
+  CHECK(config_worst > 1e-2);
 }

@@ -82,7 +82,11 @@ void add_evaluate_command(CLI::App& app, Action* action) {
       // The product: every frame's camera in the model frame, against the truth's (synthetic sequences).
       const YAML::Node gt_yaml = c3reg::load_yaml_file(*gt, "ground truth");
       const std::vector<Eigen::Isometry3d> truth = c3reg::truth_camera_poses(gt_yaml, *gt);
-      if (!truth.empty()) {
+      const bool has_config = result_yaml["config"] && result_yaml["config"]["sequence"] && result_yaml["config_file"];
+      if (!truth.empty() && !has_config)
+        std::fprintf(stderr, "note: %s has no config and config_file (not written by c3reg register): no per-frame "
+                             "camera errors\n", result->c_str());
+      if (!truth.empty() && has_config) {
         auto print = [&](const std::string& prefix, const c3reg::CameraPoseErrors& errors) {
           for (const auto& [name, values] : {std::pair{"camera_rotation_error", &errors.rotation_deg},
                                              std::pair{"camera_translation_error", &errors.translation_mm}}) {
@@ -98,7 +102,7 @@ void add_evaluate_command(CLI::App& app, Action* action) {
         if (result_yaml["refinement"] && result_yaml["refinement"]["model_only_transform"]) {
           YAML::Node model_only = YAML::Clone(result_yaml);
           model_only.remove("refinement");
-          model_only["final_transform"] = result_yaml["refinement"]["model_only_transform"];
+          model_only["final_transform"] = YAML::Clone(result_yaml["refinement"]["model_only_transform"]);
           print("model_only_", c3reg::camera_pose_errors(truth, c3reg::result_camera_poses(model_only, *result, frames)));
         }
       }
@@ -115,12 +119,19 @@ void add_evaluate_command(CLI::App& app, Action* action) {
           c3reg::fail(*result + ": config.sequence: expected X (16 numbers) and pose_start_time_s");
         }
         c3reg::read_refined_sequence(result_yaml, *result, &used, &pose_start);
-        const Eigen::Isometry3d X_true = c3reg::isometry_from_row_major(
-            gt_yaml["hand_eye_X_row_major"].as<std::vector<double>>(), *gt + ": hand_eye_X_row_major");
+        Eigen::Isometry3d X_true;
+        double pose_start_true = 0;
+        try {
+          X_true = c3reg::isometry_from_row_major(gt_yaml["hand_eye_X_row_major"].as<std::vector<double>>(),
+                                                  *gt + ": hand_eye_X_row_major");
+          pose_start_true = gt_yaml["pose_start_time_s"].as<double>();
+        } catch (const YAML::Exception&) {
+          c3reg::fail(*gt + ": expected hand_eye_X_row_major (16 numbers) and pose_start_time_s (a number)");
+        }
         const Eigen::Isometry3d d = X_true.inverse() * used.X;
         out.number("hand_eye_rotation_error_deg", Eigen::AngleAxisd(d.linear()).angle() * 180 / 3.14159265358979323846, 4);
         out.number("hand_eye_translation_error_mm", d.translation().norm(), 4);
-        out.number("time_offset_error_s", pose_start - gt_yaml["pose_start_time_s"].as<double>(), 5);
+        out.number("time_offset_error_s", pose_start - pose_start_true, 5);
       }
       c3reg::ReportedUncertainty u;
       if (c3reg::read_reported_uncertainty(result_yaml, *result, &u)) {

@@ -39,6 +39,10 @@ void add_register_command(CLI::App& app, Action* action) {
       c3reg::Config config = c3reg::load_sequence_config(args->config, args->flags.all_sets());
       c3reg::Registry& registry = loaded_registry(plugin_folders(config, args->flags));
       c3reg::RunConfig run = c3reg::resolve_run_config(config, registry);
+      if (args->write_transform && run.registration.refine != "model")
+        c3reg::fail(config.path() + ": --write-transform writes only sequence.initial_transform, and the transform of "
+                    "registration.refine: " + run.registration.refine + " holds only with its refined hand-eye X and "
+                    "offset: use the result.yaml (rendergt --transform, landscape --transform) instead");
       c3reg::RegisterOptions options = args->options;
       // The authors' layout keeps registration results in results/.
       if (options.out_dir.empty() && c3reg::is_c3vd_folder(args->config))

@@ -80,8 +80,10 @@ CameraRefinementResult refine_cameras(const RunConfig& run, const Registry& regi
   // The box: the model's and the hand-eye correction's angles and translations alike (the model takes up what the
   // correction moves), and the time offset within what the log covers.
   double time_bound = reg.refine_time_bound_s;
-  if (reg.refines_time_offset() && model.time_margin_s() < time_bound) {
-    time_bound = model.time_margin_s();
+  // Room for the σ's differences at a face (1e-4 s) and for rounding of time sums.
+  const double usable_margin_s = model.time_margin_s() - 1e-3;
+  if (reg.refines_time_offset() && usable_margin_s < time_bound) {
+    time_bound = std::max(0.0, usable_margin_s);
     log << "refinement: the pose log covers the first and last frames with " << number_text(time_bound, 4)
         << " s to spare: the time offset is searched within ± that, not ± " << number_text(reg.refine_time_bound_s, 4)
         << " s\n";
@@ -91,6 +93,9 @@ CameraRefinementResult refine_cameras(const RunConfig& run, const Registry& regi
   for (int i = 0; i < 6; ++i) free[i] = true;
   for (int i = 6; i < 12; ++i) free[i] = reg.refines_handeye();
   free[12] = reg.refines_time_offset() && time_bound > 0;
+  // What is not asked for has no range: the Jacobian below then never moves it (nor reads the log past its ends).
+  for (int i = 0; i < kJointParams; ++i)
+    if (!free[i]) out.half_range[i] = 0;
 
   // What the trajectory can observe, from the cameras alone (no render). The lever turns a camera's rotation into
   // the mm it moves what the camera sees: the targets' median depth, or 20 mm (a colon's) in the colour domain.

@@ -278,6 +278,7 @@ Eigen::Isometry3d run_registration(const RunConfig& run, const Registry& registr
   HandEye hand_eye = seq.hand_eye;
   double pose_start_time_s = seq.pose_start_time_s;
   std::unique_ptr<CameraRefinementResult> refinement;
+  std::unique_ptr<EdgeObjective> model_only_objective;  // the config's cameras, for the initial overlays
   if (run.registration.refine != "model") {
     const int refine_stage = static_cast<int>(n_stages) + 1;
     auto on_generation = [&](const GenerationReport& r) {
@@ -307,6 +308,7 @@ Eigen::Isometry3d run_registration(const RunConfig& run, const Registry& registr
     for (std::size_t k = 0; k < keyframes.size(); ++k)
       in.T_world_camera[k] = camera_pose_from_robot(
           hand_eye, in.pose_log->at(pose_start_time_s + keyframes[k] / seq.frame_rate_hz));
+    model_only_objective = std::move(last_objective);
     last_objective = make_stage_objective(run, in, n_stages - 1, T_current, stages.back().half_range);
   }
   loss_final = last_objective->evaluate_transform(T_current);
@@ -348,9 +350,15 @@ Eigen::Isometry3d run_registration(const RunConfig& run, const Registry& registr
           std::abs(refinement->best[i]) > run.registration.face_fraction * refinement->half_range[i])
         faces += (faces.empty() ? "" : ", ") + joint_param_name(i);
     if (!faces.empty()) {
-      verdict.findings.push_back({"refinement_at_face", "the refinement ended at a face of its box (" + faces +
-                                                            "): widen registration.refine_*_bound_* or check the "
-                                                            "calibration and sync it started from"});
+      const bool time_clamped = refinement->searched[12] &&
+                                refinement->half_range[12] < run.registration.refine_time_bound_s &&
+                                faces.find("time_offset") != std::string::npos;
+      verdict.findings.push_back(
+          {"refinement_at_face", "the refinement ended at a face of its box (" + faces + "): " +
+                                     (time_clamped ? "the pose log's coverage of the first and last frames limits the "
+                                                     "time offset; check the sync it started from"
+                                                   : "widen registration.refine_*_bound_* or check the calibration "
+                                                     "and sync it started from")});
       verdict.status = "check";
     }
   }
@@ -450,7 +458,9 @@ Eigen::Isometry3d run_registration(const RunConfig& run, const Registry& registr
       KeyframeFeatures target;
       last_objective->image_features(last_objective->keyframes()[k].target_image, kNeedEdges, &target);
       for (int which = 0; which < 2; ++which) {
-        last_objective->render_keyframe(which == 0 ? T_initial : T_current, k, &render, &rendered);
+        // T_initial holds with the config's cameras, the result with the refined ones (if refined).
+        const EdgeObjective& drawn = which == 0 && model_only_objective ? *model_only_objective : *last_objective;
+        drawn.render_keyframe(which == 0 ? T_initial : T_current, k, &render, &rendered);
         char name[64];
         std::snprintf(name, sizeof name, "keyframe_%04d_%s.png", keyframes[k], which == 0 ? "initial" : "final");
         write_image(join_path(join_path(staged.path(), "overlays"), name), overlay_image(rgb[k], target, rendered));

@@ -85,7 +85,8 @@ def read_result(path):
     initial_transform are 4x4 float64 numpy arrays (T_world_model: mesh frame -> robot world, mm); their 6 params
     stay readable under final_params / initial_params. Other keys: loss_initial, loss_final, stages (one dict a
     stage), evaluations, generations, keyframes, verdict, uncertainty, frame_scores, config (resolved), seed,
-    version, machine..."""
+    version, machine... A registration.refine result also has refinement: its hand_eye_X_row_major (16 values)
+    and pose_start_time_s, with which final_transform holds in place of the config's X and offset."""
     data = load_yaml(path)
     if not isinstance(data, dict) or "final_transform" not in data:
         fail(path, "has no 'final_transform' (expected a c3reg result.yaml)")

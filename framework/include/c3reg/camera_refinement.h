@@ -2,7 +2,7 @@
 // paper's own proposal for its drift ("co-optimizing both the model transformation and the handeye
 // transformation"). This is the algorithm: the 13 parameters, the keyframe cameras they give, which of them the
 // trajectory can observe at all, and how a result turns back into a hand-eye calibration and a sync offset that
-// every later tool (rendergt, evaluate) reads as it reads the config's.
+// rendergt, landscape and evaluate read from result.yaml in place of the config's.
 //
 // Parameters, in a search's absolute units (rad, mm, s):
 //   0-5   the model transform about a pivot, as EdgeObjective: M = M0 · P · D(p) · P⁻¹;

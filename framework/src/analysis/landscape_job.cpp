@@ -14,6 +14,7 @@
 #include "c3reg/config.h"
 #include "c3reg/error.h"
 #include "c3reg/image_io.h"
+#include "c3reg/refinement_stage.h"
 #include "c3reg/registration_inputs.h"
 #include "c3reg/transform_file.h"
 
@@ -112,7 +113,13 @@ void check_landscape_options(const RunConfig& run, const LandscapeOptions& optio
   if (options.out_dir.empty()) fail("--out: expected an output folder");
 }
 
-void run_landscape(const RunConfig& run, const Registry& registry, const LandscapeOptions& options, std::ostream& log) {
+void run_landscape(const RunConfig& run_config, const Registry& registry, const LandscapeOptions& options,
+                   std::ostream& log) {
+  // A refined result's transform holds with its refined hand-eye X and offset: the landscape is of those cameras.
+  RunConfig run = run_config;
+  if (!options.transform_path.empty() && path_exists(options.transform_path))
+    read_refined_sequence(load_yaml_file(options.transform_path, "transform file"), options.transform_path,
+                          &run.sequence.hand_eye, &run.sequence.pose_start_time_s);
   const auto t_start = std::chrono::steady_clock::now();
   check_landscape_options(run, options);
   if (run.threads > 0) omp_set_num_threads(run.threads);

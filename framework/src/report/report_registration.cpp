@@ -85,6 +85,10 @@ void transform_section(HtmlWriter* page, const YAML::Node& result, const std::st
     return;
   }
   const Eigen::Isometry3d T_initial = transform_in_yaml(result, file, "initial_transform");
+  if (result["refinement"])
+    page->note("This registration refined the hand-eye X: final_transform holds with the refined X, initial_transform "
+               "with the config's, so part of the difference below is the change of calibration (G = B_cal E^-1 "
+               "B_cal^-1), not a misalignment the search corrected.");
   auto params_row = [&](const char* name, const Eigen::Isometry3d& T) {
     const TransformParams p = params_from_transform(T);
     std::vector<std::string> row = {name};
