@@ -90,7 +90,7 @@ TEST_CASE("camera refinement: X·E, pose_start + dt and G·M give through eq. 2 
 }
 
 TEST_CASE("camera refinement: along a straight lumen at constant speed, roll, the hand-eye translation and the "
-          "time offset are not observable; the tilts are",
+          "time offset are not observable, but the tilts are",
           "[refinement]") {
   const std::string dir = c3reg_test::scratch_dir("refine_straight");
   // X = A_cal = B_cal = I: the camera is the robot, moving along its own viewing axis at 6 mm/s.

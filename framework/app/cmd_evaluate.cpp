@@ -82,10 +82,8 @@ void add_evaluate_command(CLI::App& app, Action* action) {
       // The product: every frame's camera in the model frame, against the truth's (synthetic sequences).
       const YAML::Node gt_yaml = c3reg::load_yaml_file(*gt, "ground truth");
       const std::vector<Eigen::Isometry3d> truth = c3reg::truth_camera_poses(gt_yaml, *gt);
+      // A result written by hand (or by another tool) may lack its config: no cameras then, as no mTRE without a mesh.
       const bool has_config = result_yaml["config"] && result_yaml["config"]["sequence"] && result_yaml["config_file"];
-      if (!truth.empty() && !has_config)
-        std::fprintf(stderr, "note: %s has no config and config_file (not written by c3reg register): no per-frame "
-                             "camera errors\n", result->c_str());
       if (!truth.empty() && has_config) {
         auto print = [&](const std::string& prefix, const c3reg::CameraPoseErrors& errors) {
           for (const auto& [name, values] : {std::pair{"camera_rotation_error", &errors.rotation_deg},

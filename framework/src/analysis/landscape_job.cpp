@@ -118,7 +118,7 @@ void run_landscape(const RunConfig& run_config, const Registry& registry, const 
   // A refined result's transform holds with its refined hand-eye X and offset: the landscape is of those cameras.
   RunConfig run = run_config;
   if (!options.transform_path.empty() && path_exists(options.transform_path))
-    read_refined_sequence(load_yaml_file(options.transform_path, "transform file"), options.transform_path,
+    read_refined_sequence(load_yaml_file(options.transform_path, "file"), options.transform_path,
                           &run.sequence.hand_eye, &run.sequence.pose_start_time_s);
   const auto t_start = std::chrono::steady_clock::now();
   check_landscape_options(run, options);

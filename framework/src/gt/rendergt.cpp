@@ -188,7 +188,7 @@ RenderGtReport run_rendergt(const RunConfig& run, const Registry& registry, cons
     transform_source = run.config.path() + " (sequence.initial_transform)";
   } else {
     std::string key;
-    const YAML::Node file = load_yaml_file(options.transform_path, "transform file");
+    const YAML::Node file = load_yaml_file(options.transform_path, "file");
     T_world_model = transform_in_yaml(file, options.transform_path, {"final_transform", "ground_truth_transform"}, &key);
     transform_source = options.transform_path + " (" + key + ")";
     // A registration that refined the hand-eye X and the time offset found its transform for those, not for the
