@@ -97,26 +97,18 @@ void add_evaluate_command(CLI::App& app, Action* action) {
         const int frames = static_cast<int>(truth.size());
         print("", c3reg::camera_pose_errors(truth, c3reg::result_camera_poses(result_yaml, *result, frames)));
         // A refined result also says what the model-only stages gave, with the config's X and offset.
-        if (result_yaml["refinement"] && result_yaml["refinement"]["model_only_transform"]) {
-          YAML::Node model_only = YAML::Clone(result_yaml);
-          model_only.remove("refinement");
-          model_only["final_transform"] = YAML::Clone(result_yaml["refinement"]["model_only_transform"]);
-          print("model_only_", c3reg::camera_pose_errors(truth, c3reg::result_camera_poses(model_only, *result, frames)));
-        }
+        if (result_yaml["refinement"] && result_yaml["refinement"]["model_only_transform"])
+          print("model_only_",
+                c3reg::camera_pose_errors(
+                    truth, c3reg::sequence_camera_poses(
+                               c3reg::result_sequence(result_yaml, *result, false),
+                               c3reg::transform_in_yaml(result_yaml["refinement"], *result + ": refinement",
+                                                        "model_only_transform"),
+                               frames, "the result " + *result)));
       }
       // The hand-eye X and the pose-log offset the result used (refined, or its config's), against the truth.
-      if (gt_yaml["hand_eye_X_row_major"] && gt_yaml["pose_start_time_s"] && result_yaml["config"] &&
-          result_yaml["config"]["sequence"]) {
-        const YAML::Node seq = result_yaml["config"]["sequence"];
-        c3reg::HandEye used;
-        double pose_start = 0;
-        try {
-          used.X = c3reg::isometry_from_row_major(seq["X"].as<std::vector<double>>(), *result + ": config.sequence.X");
-          pose_start = seq["pose_start_time_s"].as<double>();
-        } catch (const YAML::Exception&) {
-          c3reg::fail(*result + ": config.sequence: expected X (16 numbers) and pose_start_time_s");
-        }
-        c3reg::read_refined_sequence(result_yaml, *result, &used, &pose_start);
+      if (gt_yaml["hand_eye_X_row_major"] && gt_yaml["pose_start_time_s"] && has_config) {
+        const c3reg::SequenceSettings used = c3reg::result_sequence(result_yaml, *result);
         Eigen::Isometry3d X_true;
         double pose_start_true = 0;
         try {
@@ -126,10 +118,10 @@ void add_evaluate_command(CLI::App& app, Action* action) {
         } catch (const YAML::Exception&) {
           c3reg::fail(*gt + ": expected hand_eye_X_row_major (16 numbers) and pose_start_time_s (a number)");
         }
-        const Eigen::Isometry3d d = X_true.inverse() * used.X;
+        const Eigen::Isometry3d d = X_true.inverse() * used.hand_eye.X;
         out.number("hand_eye_rotation_error_deg", Eigen::AngleAxisd(d.linear()).angle() * 180 / 3.14159265358979323846, 4);
         out.number("hand_eye_translation_error_mm", d.translation().norm(), 4);
-        out.number("time_offset_error_s", pose_start - pose_start_true, 5);
+        out.number("time_offset_error_s", used.pose_start_time_s - pose_start_true, 5);
       }
       c3reg::ReportedUncertainty u;
       if (c3reg::read_reported_uncertainty(result_yaml, *result, &u)) {

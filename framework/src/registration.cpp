@@ -275,18 +275,17 @@ Eigen::Isometry3d run_registration(const RunConfig& run, const Registry& registr
 
   // The joint refinement of the model with the hand-eye X and the time offset. Everything after it (the loss, the
   // uncertainty, the frame scores, the overlays) sees the cameras it refined.
-  HandEye hand_eye = seq.hand_eye;
-  double pose_start_time_s = seq.pose_start_time_s;
+  SequenceSettings cameras = seq;  // the hand-eye X and pose_start_time_s the result holds with (refined or not)
   std::unique_ptr<CameraRefinementResult> refinement;
   std::unique_ptr<EdgeObjective> model_only_objective;  // the config's cameras, for the initial overlays
   if (run.registration.refine != "model") {
     const int refine_stage = static_cast<int>(n_stages) + 1;
+    // generations.csv's d_* columns: the refinement's model part (its box's first six coordinates, always the
+    // model's), about the model-only result and its own pivot.
+    TransformParams refine_half;
+    refine_half << Eigen::Vector3d::Constant(run.registration.refine_rotation_bound_rad),
+        Eigen::Vector3d::Constant(run.registration.refine_translation_bound_mm);
     auto on_generation = [&](const GenerationReport& r) {
-      // generations.csv's d_* columns: the refinement's model part (its box's first six coordinates, always the
-      // model's), about the model-only result and its own pivot.
-      TransformParams refine_half;
-      refine_half << Eigen::Vector3d::Constant(run.registration.refine_rotation_bound_rad),
-          Eigen::Vector3d::Constant(run.registration.refine_translation_bound_mm);
       GenerationRow row{refine_stage - 1, r, r.best_x.head<6>().cwiseProduct(refine_half)};
       rows.push_back(row);
       if (options.quiet || r.generation % 10 != 0) return;
@@ -302,12 +301,11 @@ Eigen::Isometry3d run_registration(const RunConfig& run, const Registry& registr
       if (r.searched[i])
         log << "  " << joint_param_name(i) << " " << number_text(joint_param_display(i, r.best[i]), 4) << " +- "
             << number_text(joint_param_display(i, r.sigma[i]), 3) << " " << joint_param_unit(i) << "\n";
-    hand_eye = r.applied.hand_eye;
-    pose_start_time_s += r.applied.time_offset_s;
+    cameras.hand_eye = r.applied.hand_eye;
+    cameras.pose_start_time_s += r.applied.time_offset_s;
     T_current = r.applied.T_world_model;
     for (std::size_t k = 0; k < keyframes.size(); ++k)
-      in.T_world_camera[k] = camera_pose_from_robot(
-          hand_eye, in.pose_log->at(pose_start_time_s + keyframes[k] / seq.frame_rate_hz));
+      in.T_world_camera[k] = camera_pose_from_robot(cameras.hand_eye, in.pose_log->at(cameras.frame_time_s(keyframes[k])));
     model_only_objective = std::move(last_objective);
     last_objective = make_stage_objective(run, in, n_stages - 1, T_current, stages.back().half_range);
   }
@@ -330,7 +328,7 @@ Eigen::Isometry3d run_registration(const RunConfig& run, const Registry& registr
     std::vector<Eigen::Isometry3d> frame_poses;
     for (int f = 0; f < in.num_frames; f += run.quality.frame_stride) {
       frames.push_back(f);
-      frame_poses.push_back(camera_pose_from_robot(hand_eye, in.pose_log->at(pose_start_time_s + f / seq.frame_rate_hz)));
+      frame_poses.push_back(camera_pose_from_robot(cameras.hand_eye, in.pose_log->at(cameras.frame_time_s(f))));
     }
     frame_scores = std::make_unique<FrameScores>(score_frames(
         *in.renderer, *in.loss, in.camera, in.mask, run.edges, in.domain, run.quality.frame_scale, frames, keyframes,

@@ -179,8 +179,7 @@ RenderGtReport run_rendergt(const RunConfig& run, const Registry& registry, cons
 
   // Inputs, all checked before anything is written.
   Eigen::Isometry3d T_world_model;
-  HandEye hand_eye = seq.hand_eye;
-  double pose_start_time_s = seq.pose_start_time_s;
+  SequenceSettings cameras = seq;  // with a refined result: its hand-eye X and pose_start_time_s
   bool refined = false;
   std::string transform_source;
   if (options.transform_path.empty()) {
@@ -193,9 +192,9 @@ RenderGtReport run_rendergt(const RunConfig& run, const Registry& registry, cons
     transform_source = options.transform_path + " (" + key + ")";
     // A registration that refined the hand-eye X and the time offset found its transform for those, not for the
     // config's: the cameras must come from the same three.
-    if (key == "final_transform" && read_refined_sequence(file, options.transform_path, &hand_eye, &pose_start_time_s)) {
+    if (key == "final_transform" && read_refined_sequence(file, options.transform_path, &cameras.hand_eye, &cameras.pose_start_time_s)) {
       refined = true;
-      transform_source += " with its refined hand-eye X and pose_start_time_s " + number_text(pose_start_time_s, 10) + " s";
+      transform_source += " with its refined hand-eye X and pose_start_time_s " + number_text(cameras.pose_start_time_s, 10) + " s";
     }
   }
   std::shared_ptr<const CameraModel> camera = registry.create<CameraModel>(run.camera.name, run.camera.params);
@@ -206,23 +205,23 @@ RenderGtReport run_rendergt(const RunConfig& run, const Registry& registry, cons
   std::vector<Eigen::Isometry3d> T_model_camera(num_frames);
   const Eigen::Isometry3d T_model_world = T_world_model.inverse();
   for (int f = 0; f < num_frames; ++f) {
-    const double t = pose_start_time_s + f / seq.frame_rate_hz;
+    const double t = cameras.frame_time_s(f);
     if (!(t >= pose_log.first_time_s() && t <= pose_log.last_time_s()))
       fail(pose_log.path() + ": does not cover frame " + std::to_string(f) + " of " + std::to_string(num_frames) +
            " (t = " + number_text(t, 10) + " s): the log spans [" + number_text(pose_log.first_time_s(), 10) + ", " +
-           number_text(pose_log.last_time_s(), 10) + "] s and the frames need [" + number_text(pose_start_time_s, 10) +
-           ", " + number_text(pose_start_time_s + (num_frames - 1) / seq.frame_rate_hz, 10) + "] s (" +
+           number_text(pose_log.last_time_s(), 10) + "] s and the frames need [" + number_text(cameras.frame_time_s(0), 10) +
+           ", " + number_text(cameras.frame_time_s(num_frames - 1), 10) + "] s (" +
            (refined ? "the result's refined pose_start_time_s" : "sequence.pose_start_time_s") +
            " + frame / frame_rate_hz); every frame needs a pose");
-    T_model_camera[f] = T_model_world * camera_pose_from_robot(hand_eye, pose_log.at(t));
+    T_model_camera[f] = T_model_world * camera_pose_from_robot(cameras.hand_eye, pose_log.at(t));
   }
   const cv::Mat mask = load_sequence_mask(seq, W, H);
   const YAML::Node resolved = resolved_config_yaml(run);
   YAML::Node settings = render_settings(run, resolved, T_world_model, num_frames, options);
   if (refined) {
     // A resume must not mix frames of two calibrations.
-    settings["refined_hand_eye_X_row_major"] = flow_list(matrix_row_major(hand_eye.X));
-    settings["refined_pose_start_time_s"] = pose_start_time_s;
+    settings["refined_hand_eye_X_row_major"] = flow_list(matrix_row_major(cameras.hand_eye.X));
+    settings["refined_pose_start_time_s"] = cameras.pose_start_time_s;
   }
   std::vector<std::string> inputs = sequence_input_paths(run);
   inputs.push_back(options.transform_path);

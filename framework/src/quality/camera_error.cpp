@@ -40,8 +40,7 @@ double quantile(std::vector<double> values, double q) {
   return values[lo] + (at - static_cast<double>(lo)) * (values[hi] - values[lo]);
 }
 
-std::vector<Eigen::Isometry3d> result_camera_poses(const YAML::Node& result, const std::string& result_path,
-                                                   int num_frames) {
+SequenceSettings result_sequence(const YAML::Node& result, const std::string& result_path, bool refined) {
   const YAML::Node config = result.IsMap() ? result["config"] : YAML::Node();
   const YAML::Node seq = config ? config["sequence"] : YAML::Node();
   const YAML::Node config_file = result.IsMap() ? result["config_file"] : YAML::Node();
@@ -62,18 +61,30 @@ std::vector<Eigen::Isometry3d> result_camera_poses(const YAML::Node& result, con
   } catch (const YAML::Exception&) {
     fail(result_path + ": config.sequence: expected pose_log, frame_rate_hz, pose_start_time_s, X, A_cal and B_cal");
   }
-  read_refined_sequence(result, result_path, &s.hand_eye, &s.pose_start_time_s);
-  const Eigen::Isometry3d T_model_world = transform_in_yaml(result, result_path, "final_transform").inverse();
-  const PoseLog log(s.pose_log_path, s.pose_log_order);
+  if (refined) read_refined_sequence(result, result_path, &s.hand_eye, &s.pose_start_time_s);
+  return s;
+}
+
+std::vector<Eigen::Isometry3d> sequence_camera_poses(const SequenceSettings& sequence,
+                                                     const Eigen::Isometry3d& T_world_model, int num_frames,
+                                                     const std::string& what) {
+  const Eigen::Isometry3d T_model_world = T_world_model.inverse();
+  const PoseLog log(sequence.pose_log_path, sequence.pose_log_order);
   std::vector<Eigen::Isometry3d> poses;
   for (int f = 0; f < num_frames; ++f) {
-    const double t = s.frame_time_s(f);
+    const double t = sequence.frame_time_s(f);
     if (!(t >= log.first_time_s() && t <= log.last_time_s()))
-      fail(log.path() + ": does not cover frame " + std::to_string(f) + " (t = " + number_text(t, 10) +
-           " s) of the result " + result_path);
-    poses.push_back(T_model_world * camera_pose_from_robot(s.hand_eye, log.at(t)));
+      fail(log.path() + ": does not cover frame " + std::to_string(f) + " (t = " + number_text(t, 10) + " s) of " + what);
+    poses.push_back(T_model_world * camera_pose_from_robot(sequence.hand_eye, log.at(t)));
   }
   return poses;
+}
+
+std::vector<Eigen::Isometry3d> result_camera_poses(const YAML::Node& result, const std::string& result_path,
+                                                   int num_frames) {
+  return sequence_camera_poses(result_sequence(result, result_path),
+                               transform_in_yaml(result, result_path, "final_transform"), num_frames,
+                               "the result " + result_path);
 }
 
 std::vector<Eigen::Isometry3d> truth_camera_poses(const YAML::Node& gt, const std::string& gt_path) {
