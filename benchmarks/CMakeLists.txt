@@ -7,5 +7,9 @@ foreach(src ${C3REG_BENCH_SOURCES})
   if(name MATCHES "^bench_cmaes")
     target_link_libraries(${name} PRIVATE c3reg_cmaes_algo)  # the CMA-ES algorithm itself, not its plugin
   endif()
+  if(name STREQUAL "bench_ray_rate")
+    # The renderer and camera algorithms themselves, beside bare Embree calls on the same rays.
+    target_link_libraries(${name} PRIVATE c3reg_embree_algo c3reg_omni_algo embree)
+  endif()
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 endforeach()
