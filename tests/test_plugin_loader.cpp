@@ -10,6 +10,7 @@
 #include "c3reg/error.h"
 #include "c3reg/conformance.h"
 #include "c3reg/plugin.h"
+#include "test_fixture_sequence.h"
 #include "test_helpers.h"
 
 using Catch::Matchers::Contains;
@@ -184,4 +185,43 @@ TEST_CASE("an unknown component names the nearest one and what is loaded") {
   c3reg::Registry registry;
   c3reg::load_plugins(&registry, {});
   CHECK_THROWS_WITH(registry.require(c3reg::ComponentKind::Optimizer, "cmaesx"), Contains("did you mean 'cmaes'"));
+}
+
+namespace {
+// A registration of the small fixture with a loss from the faulty test plugin, on two threads so that the failing
+// call lands inside the parallel scoring of a population (8 candidates x K keyframes).
+c3reg_test::RunResult register_with_faulty_loss(const c3reg_test::TempDir& dir, const std::string& loss) {
+  return c3reg_test::run_c3reg("register " + c3reg_test::small_sequence_dir() + "/config.yaml --out " + (dir / "out") +
+                               " --quiet --plugin-path " + kTestPlugins + "/faulty --set loss=" + loss +
+                               " --set loss.fail_on_call=20 --set threads=2 --set 'registration.scales=[0.5]'" +
+                               " --set 'optimizer={plugin: cmaes, population: 8, max_generations: 4}'");
+}
+
+int count_of(const std::string& text, const std::string& what) {
+  int n = 0;
+  for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + what.size())) ++n;
+  return n;
+}
+}  // namespace
+
+TEST_CASE("a loss that throws inside the parallel scoring ends the run with one error naming it, and no result") {
+  c3reg_test::TempDir dir("faulty_throw");
+  const auto r = register_with_faulty_loss(dir, "throwing_loss");
+  INFO(r.output);
+  CHECK(r.exit_code == 1);  // an error, not std::terminate's SIGABRT (134 from the shell)
+  CHECK_THAT(r.output, Contains("loss 'throwing_loss' failed scoring keyframe") &&
+                           Contains("deliberate failure on call 20"));
+  CHECK(count_of(r.output, "error:") == 1);
+  CHECK(!std::filesystem::exists(dir / "out"));
+}
+
+TEST_CASE("a loss that returns NaN ends the run with one error naming it, and no result") {
+  c3reg_test::TempDir dir("faulty_nan");
+  const auto r = register_with_faulty_loss(dir, "nan_loss");
+  INFO(r.output);
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.output, Contains("loss 'nan_loss' returned NaN scoring keyframe") &&
+                           Contains("a loss's cost must be a finite number"));
+  CHECK(count_of(r.output, "error:") == 1);
+  CHECK(!std::filesystem::exists(dir / "out"));
 }

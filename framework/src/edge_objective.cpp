@@ -4,19 +4,43 @@
 #include <omp.h>
 
 #include <cmath>
-#include <limits>
+#include <exception>
+#include <utility>
 
 #include "c3reg/error.h"
 #include "c3reg/parallel_for.h"
 
 namespace c3reg {
 
+namespace {
+
+std::string keyframe_text(std::size_t k, std::size_t K) {
+  return "keyframe " + std::to_string(k + 1) + " of " + std::to_string(K);
+}
+
+// Runs a plugin's call on keyframe k of K; anything it throws becomes one Error naming the plugin and what it was
+// doing ("scoring keyframe 2 of 5"). Nothing is formatted unless it throws: this runs for every candidate.
+template <class Call>
+auto call_plugin(const char* kind, const std::string& name, const char* doing, std::size_t k, std::size_t K,
+                 Call call) -> decltype(call()) {
+  try {
+    return call();
+  } catch (const std::exception& e) {
+    fail(std::string(kind) + " '" + name + "' failed " + doing + " " + keyframe_text(k, K) + ": " + e.what());
+  } catch (...) {
+    fail(std::string(kind) + " '" + name + "' failed " + doing + " " + keyframe_text(k, K) +
+         " with an exception that is not a std::exception");
+  }
+}
+
+}  // namespace
+
 EdgeObjective::EdgeObjective(const Renderer& renderer, const Loss& loss, const CameraModel& camera,
                              const cv::Mat& scope_mask, const EdgeSettings& edges,
                              const std::vector<Eigen::Isometry3d>& T_world_camera,
                              const std::vector<cv::Mat>& target_images, const Eigen::Isometry3d& T_center,
                              const TransformParams& half_range, int threads, FeatureDomain domain,
-                             RotationPivot pivot)
+                             RotationPivot pivot, ObjectiveComponentNames names)
     : renderer_(renderer),
       loss_(loss),
       edges_(edges),
@@ -25,7 +49,8 @@ EdgeObjective::EdgeObjective(const Renderer& renderer, const Loss& loss, const C
       T_center_(T_center),
       half_range_(half_range),
       threads_(threads > 0 ? threads : omp_get_max_threads()),
-      domain_(domain) {
+      domain_(domain),
+      names_(std::move(names)) {
   if (T_world_camera.size() != target_images.size() || T_world_camera.empty())
     fail("internal error: keyframe poses and target images differ in number");
   if (domain_ == FeatureDomain::Colour && ((needs_ | target_needs_) & kNeedDepth))
@@ -57,7 +82,8 @@ EdgeObjective::EdgeObjective(const Renderer& renderer, const Loss& loss, const C
     // Own the image: the features share its data, and the caller's image may go away.
     kf.target_image = target_images[k].clone();
     image_features(kf.target_image, target_needs_, &kf.target);
-    kf.prepared = loss_.prepare(kf.target);
+    kf.prepared = call_plugin("loss", names_.loss, "preparing the target of", k, T_world_camera.size(),
+                              [&] { return loss_.prepare(kf.target); });
     keyframes_.push_back(std::move(kf));
   }
   workspaces_.resize(threads_);
@@ -97,9 +123,18 @@ Eigen::VectorXd EdgeObjective::unit_point(const Eigen::Isometry3d& T_world_model
 }
 
 double EdgeObjective::keyframe_cost(const Eigen::Isometry3d& T_model_camera, std::size_t k, Workspace* ws) const {
-  renderer_.render(rays_, T_model_camera, render_outputs(), &ws->render);
+  const std::size_t K = keyframes_.size();
+  call_plugin("renderer", names_.renderer, "rendering", k, K,
+              [&] { renderer_.render(rays_, T_model_camera, render_outputs(), &ws->render); });
   image_features(rendered_image(ws->render, &ws->lit), needs_, &ws->features);
-  return loss_.cost(ws->features, keyframes_[k].target, keyframes_[k].prepared.get());
+  const double cost = call_plugin("loss", names_.loss, "scoring", k, K, [&] {
+    return loss_.cost(ws->features, keyframes_[k].target, keyframes_[k].prepared.get());
+  });
+  // A NaN would be neither better nor worse than anything, and an optimizer would quietly skip or resample it.
+  if (!std::isfinite(cost))
+    fail("loss '" + names_.loss + "' returned " + (std::isnan(cost) ? "NaN" : "an infinite cost") + " scoring " +
+         keyframe_text(k, K) + ": a loss's cost must be a finite number");
+  return cost;
 }
 
 template <typename PoseOf>
@@ -109,13 +144,12 @@ std::vector<double> EdgeObjective::mean_costs(std::size_t candidates, const Pose
   const long pairs = static_cast<long>(candidates * K);
   if (pairs >= 2L * threads_) {
     // One (candidate, keyframe) pair per task: with K = 5 and 100 candidates that is 500 even-sized tasks, which
-    // keeps every core busy; the renderer then runs serially inside each task (no nested parallelism).
-#pragma omp parallel for schedule(dynamic, 1) num_threads(threads_)
-    for (long p = 0; p < pairs; ++p) {
-      Workspace& ws = workspaces_[omp_get_thread_num()];
+    // keeps every core busy; the renderer then runs serially inside each task (no nested parallelism). parallel_for
+    // carries the first Error out of the region: a plugin's exception leaving it would end the process.
+    parallel_for(static_cast<int>(pairs), threads_, [&](int p) {
       const std::size_t i = static_cast<std::size_t>(p) / K, k = static_cast<std::size_t>(p) % K;
-      costs[p] = keyframe_cost(pose(i, k), k, &ws);
-    }
+      costs[p] = keyframe_cost(pose(i, k), k, &workspaces_[omp_get_thread_num()]);
+    });
   } else {
     // Too few pairs to share out (one candidate, few keyframes): let the renderer parallelize over the image.
     for (long p = 0; p < pairs; ++p) {
@@ -127,7 +161,7 @@ std::vector<double> EdgeObjective::mean_costs(std::size_t candidates, const Pose
   for (std::size_t i = 0; i < candidates; ++i) {
     double sum = 0;
     for (std::size_t k = 0; k < K; ++k) sum += costs[i * K + k];
-    out[i] = std::isfinite(sum) ? sum / static_cast<double>(K) : std::numeric_limits<double>::infinity();
+    out[i] = sum / static_cast<double>(K);  // finite: keyframe_cost refuses a non-finite cost
   }
   return out;
 }

@@ -102,7 +102,8 @@ std::unique_ptr<EdgeObjective> make_objective_at(const RunConfig& run, const Reg
   for (const auto& image : target_images) images_s.push_back(image_at_camera_size(image, camera));
   return std::make_unique<EdgeObjective>(*inputs.renderer, *inputs.loss, camera, mask_at_camera_size(inputs.mask, camera),
                                          run.edges, T_world_camera, images_s, T_center, half_range, run.threads,
-                                         inputs.domain, rotation_pivot_from_name(run.registration.pivot));
+                                         inputs.domain, rotation_pivot_from_name(run.registration.pivot),
+                                         ObjectiveComponentNames{run.renderer.name, run.loss.name});
 }
 
 }  // namespace c3reg

@@ -37,6 +37,13 @@ enum class RotationPivot { KeyframeCameras, SeenSurface };
 RotationPivot rotation_pivot_from_name(const std::string& name);  // "cameras" | "seen"; Error otherwise
 const char* rotation_pivot_name(RotationPivot pivot);
 
+// The plugin names an objective's errors give: a loss or renderer that throws, or a loss that returns NaN or inf,
+// is reported by name with the keyframe it was scoring (a loss's cost must be a finite number).
+struct ObjectiveComponentNames {
+  std::string renderer = "renderer";
+  std::string loss = "loss";
+};
+
 struct ObjectiveKeyframe {
   Eigen::Isometry3d T_world_camera;  // B_k, camera pose from the pose log and hand-eye calibration
   cv::Mat target_image;              // what the target features come from: depth (mm) or grey intensity in [0, 1]
@@ -53,14 +60,15 @@ class EdgeObjective {
                 const EdgeSettings& edges, const std::vector<Eigen::Isometry3d>& T_world_camera,
                 const std::vector<cv::Mat>& target_images, const Eigen::Isometry3d& T_center,
                 const TransformParams& half_range, int threads, FeatureDomain domain = FeatureDomain::Depth,
-                RotationPivot pivot = RotationPivot::KeyframeCameras);
+                RotationPivot pivot = RotationPivot::KeyframeCameras, ObjectiveComponentNames names = {});
 
   // T_world_model of a point of the unit box.
   Eigen::Isometry3d model_transform(const Eigen::VectorXd& x_unit) const;
   // The unit-box point of a transform (inverse of model_transform; may lie outside the box).
   Eigen::VectorXd unit_point(const Eigen::Isometry3d& T_world_model) const;
   // Mean loss over the keyframes, for each candidate; the (candidate, keyframe) pairs run in parallel.
-  // Not reentrant: it reuses per-thread buffers across calls (the hot loop must not allocate).
+  // Not reentrant: it reuses per-thread buffers across calls (the hot loop must not allocate). A plugin's exception
+  // or a non-finite cost ends the call with one Error naming the plugin and keyframe, once every thread has stopped.
   std::vector<double> evaluate(const std::vector<Eigen::VectorXd>& xs) const;
   double evaluate_transform(const Eigen::Isometry3d& T_world_model) const;
   // The same loss with the keyframe cameras given per candidate: T_model_camera[i][k] is keyframe k's camera in
@@ -114,6 +122,7 @@ class EdgeObjective {
   Eigen::Vector3d pivot_model_mm_;  // see RotationPivot; in the model frame at T_center
   int threads_;
   FeatureDomain domain_;
+  ObjectiveComponentNames names_;
   cv::Mat light_gain_;  // colour domain: (r_ref · ray z)² per pixel, so lit = shading · gain / z² (see rendered_image)
   mutable std::vector<Workspace> workspaces_;  // one per thread
 };
