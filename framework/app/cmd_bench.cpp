@@ -10,6 +10,7 @@
 #include "c3reg/machine.h"
 #include "c3reg/mesh.h"
 #include "c3reg/mesh_simplify.h"
+#include "c3reg/run_config.h"
 #include "c3reg/synth/centerline.h"
 #include "c3reg/synth/trajectory.h"
 #include "commands.h"
@@ -72,10 +73,10 @@ void add_bench_commands(CLI::App& app, Action* action) {
       c3reg::RayTable rays = c3reg::make_ray_table(*camera, cv::Mat());
       c3reg::RenderResult target_render;
       renderer->render(rays, pose, c3reg::kRenderDepth, &target_render);
-      c3reg::EdgeSettings edges;
-      edges.sigma_px = 3.0;  // the registration default, in the image's own pixels
+      const c3reg::EdgeSettings edges;  // the config's defaults (setting_binding.h)
+      const c3reg::RegistrationSettings bounds;
       c3reg::TransformParams half;
-      half << 0.1, 0.1, 0.1, 7.5, 7.5, 7.5;
+      half << Eigen::Vector3d::Constant(bounds.rotation_bound_rad), Eigen::Vector3d::Constant(bounds.translation_bound_mm);
       c3reg::EdgeObjective objective(*renderer, *loss, *camera, cv::Mat(), edges, {pose}, {target_render.depth_mm},
                                      Eigen::Isometry3d::Identity(), half, 0);
       Eigen::VectorXd x = Eigen::VectorXd::Constant(6, 0.05);

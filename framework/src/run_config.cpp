@@ -13,6 +13,7 @@
 #include "c3reg/version.h"
 #include "c3reg/loss.h"
 #include "c3reg/optimizer.h"
+#include "c3reg/setting_binding.h"
 #include "c3reg/stage_schedule.h"
 
 namespace c3reg {
@@ -36,6 +37,130 @@ void apply_stage_schedule(const YAML::Node& node, std::size_t stage, ComponentCh
       fail("internal error: the stage schedule's " + key + " = " + value + " does not fit " + choice->name + " " + why);
     choice->params.set(key, canonical);
   }
+}
+
+// Each framework section's settings, declared once (setting_binding.h): the schema below and the structs a run is
+// read into both come from these, with the structs' member initializers as the defaults.
+const SettingBindings<KeyframeSettings>& keyframe_bindings() {
+  static const SettingBindings<KeyframeSettings> bindings = {
+      bind_int(&KeyframeSettings::K, "K", 1, 10000, "number of keyframes"),
+      bind_int(&KeyframeSettings::interval, "interval", 0, 100000000,
+                "keyframe interval δ in frames; 0 = num_frames / K"),
+      bind_int(&KeyframeSettings::first, "first", -1, 100000000,
+                "index of the first keyframe; -1 = δ / 2 (select: interval)"),
+      bind_choice(&KeyframeSettings::select, "select", {"interval", "edges"},
+                "interval: every δ-th frame (the paper); edges: one frame per window of num_frames / K, "
+                "chosen so that the keyframes' target edges together constrain in-plane shift, roll and "
+                "zoom best (D-optimal, keyframe_selection.h)"),
+      bind_int(&KeyframeSettings::candidates_per_window, "candidates_per_window", 1, 100000,
+                "select: edges: frames scored per window (each costs one target depth and its edges)"),
+  };
+  return bindings;
+}
+
+const SettingBindings<EdgeSettings>& edge_bindings() {
+  static const SettingBindings<EdgeSettings> bindings = {
+      bind_double(&EdgeSettings::sigma_px, "sigma_px", 0, 10, "px",
+                "Gaussian blur of the binary edges, in each stage's pixels"),
+      bind_double(&EdgeSettings::canny_low, "canny_low", 0, 1e6, "",
+                "Canny low threshold (per-pixel derivative of log depth)"),
+      bind_double(&EdgeSettings::canny_high, "canny_high", 0, 1e6, "", "Canny high threshold"),
+      bind_int(&EdgeSettings::aperture, "aperture", 3, 7, "Sobel aperture (3, 5 or 7)"),
+      bind_bool(&EdgeSettings::log_depth, "log_depth",
+                "run Canny on log depth, so a per-frame scale error does not matter"),
+      bind_double(&EdgeSettings::max_depth_mm, "max_depth_mm", 1, 1e5, "mm",
+                "depth is clamped here; no hit reads as this far"),
+      bind_int(&EdgeSettings::border_erosion_px, "border_erosion_px", 0, 1000,
+                "edges this close to the scope mask border are ignored"),
+      bind_double(&EdgeSettings::intensity_canny_low, "intensity_canny_low", 0, 1e6, "",
+                "colour domain: Canny low threshold (per-pixel derivative of log linear intensity)"),
+      bind_double(&EdgeSettings::intensity_canny_high, "intensity_canny_high", 0, 1e6, "",
+                "colour domain: Canny high threshold"),
+  };
+  return bindings;
+}
+
+const SettingBindings<RegistrationSettings>& registration_bindings() {
+  static const SettingBindings<RegistrationSettings> bindings = {
+      bind_double(&RegistrationSettings::rotation_bound_rad, "rotation_bound_rad", 1e-6, 3.2, "rad",
+                "± bound of each Euler angle about T_initial"),
+      bind_double(&RegistrationSettings::translation_bound_mm, "translation_bound_mm", 1e-6, 1e4, "mm",
+                "± bound of each translation about T_initial"),
+      bind_doubles(&RegistrationSettings::scales, "scales", default_scales_text(), -1, "",
+                "image scale of each stage (1 = full resolution); the default gives stage images about "
+                "169, 338 and 675 px wide at 1350 px (stage_schedule.h)"),
+      bind_double(&RegistrationSettings::stage_shrink, "stage_shrink", 1e-3, 1, "",
+                "each later stage searches bounds × this about the last result"),
+      bind_double(&RegistrationSettings::simplify_px, "simplify_px", 0, 10, "px",
+                "each stage renders the mesh simplified (meshoptimizer) so that no surface moves by more "
+                "than this many of the stage's pixels at the keyframes' nearest target depth; 0 = the full "
+                "mesh (depth domain only)"),
+      bind_bool(&RegistrationSettings::write_overlays, "write_overlays",
+                "write PNG overlays of target and rendered edges per keyframe"),
+      bind_choice(&RegistrationSettings::domain, "domain", {"depth", "colour"},
+                "depth: edges of estimated vs rendered depth (the paper); colour: edges of the grey frame "
+                "vs a Lambertian render with the light at the camera (the paper's baseline)"),
+      bind_int(&RegistrationSettings::candidates, "candidates", 1, 20,
+                "starts each later stage runs from: the best distinct points the stage before evaluated (no "
+                "one inside another's box); the lowest loss wins. 1 = refine the previous stage's result only"),
+      bind_choice(&RegistrationSettings::pivot, "pivot", {"cameras", "seen"},
+                "what a candidate's rotation turns about: the keyframe cameras' mean position, or the "
+                "centroid of the surface they see at the stage's centre (less trade-off between rotation "
+                "and translation)"),
+      bind_double(&RegistrationSettings::face_fraction, "face_fraction", 0.5, 1, "",
+                "a stage whose result lies beyond this fraction of a bound ended at a face of its box"),
+      bind_int(&RegistrationSettings::face_recentres, "face_recentres", 0, 20,
+                "a stage that ends at a face is run again about its result, with the same bounds, up to this "
+                "many times (a start outside the box, as a careless manual alignment gives)"),
+      bind_choice(&RegistrationSettings::refine, "refine", {"model", "model+handeye", "model+time_offset",
+                "model+handeye+time_offset"},
+                "what the registration refines: the model transform alone, or after its stages, jointly "
+                "with the hand-eye X and/or the pose-log time offset (sequence.pose_start_time_s), over "
+                "keyframes spread through the whole video; result.yaml's refinement section has the refined "
+                "X and offset, their uncertainty and what the trajectory cannot observe, and rendergt uses them"),
+      bind_int(&RegistrationSettings::refine_keyframes, "refine_keyframes", 3, 10000,
+                "keyframes of the joint refinement, evenly from first to last frame"),
+      bind_double(&RegistrationSettings::refine_scale, "refine_scale", 0, 1, "",
+                "image scale of the joint refinement; 0 = the last stage's"),
+      bind_double(&RegistrationSettings::refine_rotation_bound_rad, "refine_rotation_bound_rad", 1e-6, 0.5, "rad",
+                "± bound of the joint refinement's angles: the model's about its result, the hand-eye "
+                "correction's about the config's X"),
+      bind_double(&RegistrationSettings::refine_translation_bound_mm, "refine_translation_bound_mm", 1e-6, 100, "mm",
+                "± bound of the joint refinement's translations (model and hand-eye correction)"),
+      bind_double(&RegistrationSettings::refine_time_bound_s, "refine_time_bound_s", 1e-6, 10, "s",
+                "± bound of the time offset about sequence.pose_start_time_s (after c3reg sync)"),
+      bind_double(&RegistrationSettings::refine_min_observable, "refine_min_observable", 0, 1, "",
+                "a hand-eye or time parameter whose effect on the keyframe cameras the other parameters "
+                "reproduce but for this fraction is not observable from the trajectory: it is kept at the "
+                "config's value, and the result says so"),
+  };
+  return bindings;
+}
+
+const SettingBindings<QualitySettings>& quality_bindings() {
+  static const SettingBindings<QualitySettings> bindings = {
+      bind_bool(&QualitySettings::uncertainty, "uncertainty",
+                "estimate each parameter's standard deviation at the result (block jackknife over image tiles "
+                "of every keyframe, linearized with the loss's curvature)"),
+      bind_int(&QualitySettings::uncertainty_tiles, "uncertainty_tiles", 2, 16,
+                "the jackknife's blocks: tiles × tiles per keyframe image"),
+      bind_double(&QualitySettings::uncertainty_step, "uncertainty_step", 0.01, 1, "",
+                "finite-difference step of the curvature, as a fraction of the last stage's bounds"),
+      bind_double(&QualitySettings::edge_error_px, "edge_error_px", 0, 100, "px",
+                "the uncertainty's resolution term: a systematic misplacement of every rendered edge by this "
+                "much at the finest stage (what no spread within the data shows)"),
+      bind_bool(&QualitySettings::frame_scores, "frame_scores",
+                "score the alignment of every frame of the video, not only the keyframes"),
+      bind_double(&QualitySettings::frame_scale, "frame_scale", 0.01, 1, "", "image scale of the per-frame scores"),
+      bind_int(&QualitySettings::frame_stride, "frame_stride", 1, 100000, "score every n-th frame"),
+      bind_double(&QualitySettings::max_rotation_3sigma_deg, "max_rotation_3sigma_deg", 0, 180, "deg",
+                "the verdict calls a rotation weakly constrained when 3σ exceeds this"),
+      bind_double(&QualitySettings::max_translation_3sigma_mm, "max_translation_3sigma_mm", 0, 1e4, "mm",
+                "the verdict calls a translation weakly constrained when 3σ exceeds this"),
+      bind_int(&QualitySettings::min_stage_image_px, "min_stage_image_px", 1, 100000,
+                "the verdict names a stage whose image is smaller than this on its short side"),
+  };
+  return bindings;
 }
 
 }  // namespace
@@ -67,93 +192,16 @@ const std::vector<SectionSpec>& framework_sections() {
                               "T_initial: X-Y-Z Euler angles (R = Rz Ry Rx) and translation (C3VD modelTransform)")}},
       {"keyframes",
        "which frames are registered",
-       {ParamSpec::Int("K", 5, 1, 10000, "number of keyframes"),
-        ParamSpec::Int("interval", 0, 0, 100000000, "keyframe interval δ in frames; 0 = num_frames / K"),
-        ParamSpec::Int("first", -1, -1, 100000000, "index of the first keyframe; -1 = δ / 2 (select: interval)"),
-        ParamSpec::Choice("select", "interval", {"interval", "edges"},
-                          "interval: every δ-th frame (the paper); edges: one frame per window of num_frames / K, "
-                          "chosen so that the keyframes' target edges together constrain in-plane shift, roll and "
-                          "zoom best (D-optimal, keyframe_selection.h)"),
-        ParamSpec::Int("candidates_per_window", 8, 1, 100000,
-                       "select: edges: frames scored per window (each costs one target depth and its edges)")}},
+       binding_specs(keyframe_bindings())},
       {"edges",
        "Canny edges of depth, blurred with a normalized Gaussian (the paper's E(D))",
-       {ParamSpec::Double("sigma_px", 3.0, 0, 10, "px", "Gaussian blur of the binary edges, in each stage's pixels"),
-        ParamSpec::Double("canny_low", 0.04, 0, 1e6, "", "Canny low threshold (per-pixel derivative of log depth)"),
-        ParamSpec::Double("canny_high", 0.10, 0, 1e6, "", "Canny high threshold"),
-        ParamSpec::Int("aperture", 3, 3, 7, "Sobel aperture (3, 5 or 7)"),
-        ParamSpec::Bool("log_depth", true, "run Canny on log depth, so a per-frame scale error does not matter"),
-        ParamSpec::Double("max_depth_mm", 100, 1, 1e5, "mm", "depth is clamped here; no hit reads as this far"),
-        ParamSpec::Int("border_erosion_px", 4, 0, 1000, "edges this close to the scope mask border are ignored"),
-        ParamSpec::Double("intensity_canny_low", 0.35, 0, 1e6, "",
-                          "colour domain: Canny low threshold (per-pixel derivative of log linear intensity)"),
-        ParamSpec::Double("intensity_canny_high", 0.70, 0, 1e6, "", "colour domain: Canny high threshold")}},
+       binding_specs(edge_bindings())},
       {"registration",
        "the search: bounds about T_initial (scaled to the optimizer's unit box) and coarse-to-fine stages",
-       {ParamSpec::Double("rotation_bound_rad", 0.1, 1e-6, 3.2, "rad", "± bound of each Euler angle about T_initial"),
-        ParamSpec::Double("translation_bound_mm", 7.5, 1e-6, 1e4, "mm", "± bound of each translation about T_initial"),
-        ParamSpec::DoubleList("scales", default_scales_text(), -1, "",
-                              "image scale of each stage (1 = full resolution); the default gives stage images about "
-                              "169, 338 and 675 px wide at 1350 px (stage_schedule.h)"),
-        ParamSpec::Double("stage_shrink", 0.25, 1e-3, 1, "", "each later stage searches bounds × this about the last result"),
-        ParamSpec::Double("simplify_px", 0, 0, 10, "px",
-                          "each stage renders the mesh simplified (meshoptimizer) so that no surface moves by more "
-                          "than this many of the stage's pixels at the keyframes' nearest target depth; 0 = the full "
-                          "mesh (depth domain only)"),
-        ParamSpec::Bool("write_overlays", true, "write PNG overlays of target and rendered edges per keyframe"),
-        ParamSpec::Choice("domain", "depth", {"depth", "colour"},
-                          "depth: edges of estimated vs rendered depth (the paper); colour: edges of the grey frame "
-                          "vs a Lambertian render with the light at the camera (the paper's baseline)"),
-        ParamSpec::Int("candidates", 1, 1, 20,
-                       "starts each later stage runs from: the best distinct points the stage before evaluated (no "
-                       "one inside another's box); the lowest loss wins. 1 = refine the previous stage's result only"),
-        ParamSpec::Choice("pivot", "cameras", {"cameras", "seen"},
-                          "what a candidate's rotation turns about: the keyframe cameras' mean position, or the "
-                          "centroid of the surface they see at the stage's centre (less trade-off between rotation "
-                          "and translation)"),
-        ParamSpec::Double("face_fraction", 0.95, 0.5, 1, "",
-                          "a stage whose result lies beyond this fraction of a bound ended at a face of its box"),
-        ParamSpec::Int("face_recentres", 2, 0, 20,
-                       "a stage that ends at a face is run again about its result, with the same bounds, up to this "
-                       "many times (a start outside the box, as a careless manual alignment gives)"),
-        ParamSpec::Choice("refine", "model", {"model", "model+handeye", "model+time_offset", "model+handeye+time_offset"},
-                          "what the registration refines: the model transform alone, or after its stages, jointly "
-                          "with the hand-eye X and/or the pose-log time offset (sequence.pose_start_time_s), over "
-                          "keyframes spread through the whole video; result.yaml's refinement section has the refined "
-                          "X and offset, their uncertainty and what the trajectory cannot observe, and rendergt uses them"),
-        ParamSpec::Int("refine_keyframes", 12, 3, 10000, "keyframes of the joint refinement, evenly from first to last frame"),
-        ParamSpec::Double("refine_scale", 0, 0, 1, "", "image scale of the joint refinement; 0 = the last stage's"),
-        ParamSpec::Double("refine_rotation_bound_rad", 0.035, 1e-6, 0.5, "rad",
-                          "± bound of the joint refinement's angles: the model's about its result, the hand-eye "
-                          "correction's about the config's X"),
-        ParamSpec::Double("refine_translation_bound_mm", 3, 1e-6, 100, "mm",
-                          "± bound of the joint refinement's translations (model and hand-eye correction)"),
-        ParamSpec::Double("refine_time_bound_s", 0.2, 1e-6, 10, "s",
-                          "± bound of the time offset about sequence.pose_start_time_s (after c3reg sync)"),
-        ParamSpec::Double("refine_min_observable", 0.1, 0, 1, "",
-                          "a hand-eye or time parameter whose effect on the keyframe cameras the other parameters "
-                          "reproduce but for this fraction is not observable from the trajectory: it is kept at the "
-                          "config's value, and the result says so")}},
+       binding_specs(registration_bindings())},
       {"quality",
        "the quality report of every registration: uncertainty, per-frame alignment scores and a verdict",
-       {ParamSpec::Bool("uncertainty", true,
-                        "estimate each parameter's standard deviation at the result (block jackknife over image tiles "
-                        "of every keyframe, linearized with the loss's curvature)"),
-        ParamSpec::Int("uncertainty_tiles", 4, 2, 16, "the jackknife's blocks: tiles × tiles per keyframe image"),
-        ParamSpec::Double("uncertainty_step", 0.5, 0.01, 1, "",
-                          "finite-difference step of the curvature, as a fraction of the last stage's bounds"),
-        ParamSpec::Double("edge_error_px", 0.5, 0, 100, "px",
-                          "the uncertainty's resolution term: a systematic misplacement of every rendered edge by this "
-                          "much at the finest stage (what no spread within the data shows)"),
-        ParamSpec::Bool("frame_scores", true, "score the alignment of every frame of the video, not only the keyframes"),
-        ParamSpec::Double("frame_scale", 0.25, 0.01, 1, "", "image scale of the per-frame scores"),
-        ParamSpec::Int("frame_stride", 1, 1, 100000, "score every n-th frame"),
-        ParamSpec::Double("max_rotation_3sigma_deg", 0.5, 0, 180, "deg",
-                          "the verdict calls a rotation weakly constrained when 3σ exceeds this"),
-        ParamSpec::Double("max_translation_3sigma_mm", 0.5, 0, 1e4, "mm",
-                          "the verdict calls a translation weakly constrained when 3σ exceeds this"),
-        ParamSpec::Int("min_stage_image_px", 48, 1, 100000,
-                       "the verdict names a stage whose image is smaller than this on its short side")}},
+       binding_specs(quality_bindings())},
   };
   return sections;
 }
@@ -267,60 +315,18 @@ RunConfig resolve_run_config(Config config, const Registry& registry) {
   for (int i = 0; i < 6; ++i) s.initial_transform[i] = init[i];
   if (!s.video_path.empty()) resolve_video_sequence(config, &s);
 
-  Params kf = section("keyframes");
-  run.keyframes.K = static_cast<int>(kf.get_int("K"));
-  run.keyframes.interval = static_cast<int>(kf.get_int("interval"));
-  run.keyframes.first = static_cast<int>(kf.get_int("first"));
-  run.keyframes.select = kf.get_string("select");
-  run.keyframes.candidates_per_window = static_cast<int>(kf.get_int("candidates_per_window"));
+  fill_settings(section("keyframes"), keyframe_bindings(), &run.keyframes);
 
-  Params ed = section("edges");
-  run.edges.sigma_px = ed.get_double("sigma_px");
-  run.edges.canny_low = ed.get_double("canny_low");
-  run.edges.canny_high = ed.get_double("canny_high");
-  run.edges.aperture = static_cast<int>(ed.get_int("aperture"));
-  run.edges.log_depth = ed.get_bool("log_depth");
-  run.edges.max_depth_mm = ed.get_double("max_depth_mm");
-  run.edges.border_erosion_px = static_cast<int>(ed.get_int("border_erosion_px"));
-  run.edges.intensity_canny_low = ed.get_double("intensity_canny_low");
-  run.edges.intensity_canny_high = ed.get_double("intensity_canny_high");
+  fill_settings(section("edges"), edge_bindings(), &run.edges);
   try {
     validate_edge_settings(run.edges);
   } catch (const Error& e) {
     fail(config.where("edges", config.root()["edges"]) + ": edges: " + e.what());
   }
 
-  Params reg = section("registration");
-  run.registration.rotation_bound_rad = reg.get_double("rotation_bound_rad");
-  run.registration.translation_bound_mm = reg.get_double("translation_bound_mm");
-  run.registration.scales = reg.get_doubles("scales");
-  run.registration.stage_shrink = reg.get_double("stage_shrink");
-  run.registration.simplify_px = reg.get_double("simplify_px");
-  run.registration.write_overlays = reg.get_bool("write_overlays");
-  run.registration.domain = reg.get_string("domain");
-  run.registration.pivot = reg.get_string("pivot");
-  run.registration.candidates = static_cast<int>(reg.get_int("candidates"));
-  run.registration.face_fraction = reg.get_double("face_fraction");
-  run.registration.face_recentres = static_cast<int>(reg.get_int("face_recentres"));
-  run.registration.refine = reg.get_string("refine");
-  run.registration.refine_keyframes = static_cast<int>(reg.get_int("refine_keyframes"));
-  run.registration.refine_scale = reg.get_double("refine_scale");
-  run.registration.refine_rotation_bound_rad = reg.get_double("refine_rotation_bound_rad");
-  run.registration.refine_translation_bound_mm = reg.get_double("refine_translation_bound_mm");
-  run.registration.refine_time_bound_s = reg.get_double("refine_time_bound_s");
-  run.registration.refine_min_observable = reg.get_double("refine_min_observable");
+  fill_settings(section("registration"), registration_bindings(), &run.registration);
 
-  Params q = section("quality");
-  run.quality.uncertainty = q.get_bool("uncertainty");
-  run.quality.uncertainty_tiles = static_cast<int>(q.get_int("uncertainty_tiles"));
-  run.quality.uncertainty_step = q.get_double("uncertainty_step");
-  run.quality.edge_error_px = q.get_double("edge_error_px");
-  run.quality.frame_scores = q.get_bool("frame_scores");
-  run.quality.frame_scale = q.get_double("frame_scale");
-  run.quality.frame_stride = static_cast<int>(q.get_int("frame_stride"));
-  run.quality.max_rotation_3sigma_deg = q.get_double("max_rotation_3sigma_deg");
-  run.quality.max_translation_3sigma_mm = q.get_double("max_translation_3sigma_mm");
-  run.quality.min_stage_image_px = static_cast<int>(q.get_int("min_stage_image_px"));
+  fill_settings(section("quality"), quality_bindings(), &run.quality);
   if (run.registration.scales.empty())
     fail(config.where("registration.scales", config.root()["registration"]["scales"]) +
          ": registration.scales needs at least one scale");

@@ -10,8 +10,9 @@
 namespace c3reg {
 
 struct EdgeSettings {
-  // Std of the Gaussian that blurs the binary edges (px); 0 = no blur (blurred_edges is the binary map).
-  double sigma_px = 2.0;
+  // Std of the Gaussian that blurs the binary edges (px); 0 = no blur (blurred_edges is the binary map). Also the
+  // config's edges.sigma_px default (setting_binding.h).
+  double sigma_px = 3.0;
   // Canny hysteresis thresholds on the gradient magnitude, in units of the per-pixel derivative of the Canny input:
   // log(depth/mm) when log_depth (≈ relative depth change per pixel), else mm per pixel (then choose them anew,
   // e.g. 1 and 2.5). A sharp step from z1 to z2 gives |log(z2/z1)|/2 per pixel (0.35 for 20 -> 40 mm), a wall
