@@ -209,10 +209,10 @@ TEST_CASE("a loss that throws inside the parallel scoring ends the run with one 
   const auto r = register_with_faulty_loss(dir, "throwing_loss");
   INFO(r.output);
   CHECK(r.exit_code == 1);  // an error, not std::terminate's SIGABRT (134 from the shell)
-  CHECK_THAT(r.output, Contains("loss 'throwing_loss' failed scoring keyframe") &&
+  CHECK_THAT(r.output, Contains("loss 'throwing_loss' failed scoring frame") &&
                            Contains("deliberate failure on call 20"));
   CHECK(count_of(r.output, "error:") == 1);
-  CHECK(!std::filesystem::exists(dir / "out"));
+  CHECK(std::filesystem::is_empty(dir.path()));  // no result and no staging folder left behind
 }
 
 TEST_CASE("a loss that returns NaN ends the run with one error naming it, and no result") {
@@ -220,8 +220,8 @@ TEST_CASE("a loss that returns NaN ends the run with one error naming it, and no
   const auto r = register_with_faulty_loss(dir, "nan_loss");
   INFO(r.output);
   CHECK(r.exit_code == 1);
-  CHECK_THAT(r.output, Contains("loss 'nan_loss' returned NaN scoring keyframe") &&
+  CHECK_THAT(r.output, Contains("loss 'nan_loss' returned NaN scoring frame") &&
                            Contains("a loss's cost must be a finite number"));
   CHECK(count_of(r.output, "error:") == 1);
-  CHECK(!std::filesystem::exists(dir / "out"));
+  CHECK(std::filesystem::is_empty(dir.path()));
 }

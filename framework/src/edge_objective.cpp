@@ -14,21 +14,18 @@ namespace c3reg {
 
 namespace {
 
-std::string keyframe_text(std::size_t k, std::size_t K) {
-  return "keyframe " + std::to_string(k + 1) + " of " + std::to_string(K);
-}
-
-// Runs a plugin's call on keyframe k of K; anything it throws becomes one Error naming the plugin and what it was
-// doing ("scoring keyframe 2 of 5"). Nothing is formatted unless it throws: this runs for every candidate.
-template <class Call>
-auto call_plugin(const char* kind, const std::string& name, const char* doing, std::size_t k, std::size_t K,
-                 Call call) -> decltype(call()) {
+// Runs a plugin's call; anything it throws becomes one Error naming the plugin and what it was doing ("scoring
+// frame 40"). Nothing is formatted unless it throws (target() makes the target's words): this runs for every
+// candidate.
+template <class Call, class Target>
+auto call_plugin(const char* kind, const std::string& name, const char* doing, const Target& target, Call call)
+    -> decltype(call()) {
   try {
     return call();
   } catch (const std::exception& e) {
-    fail(std::string(kind) + " '" + name + "' failed " + doing + " " + keyframe_text(k, K) + ": " + e.what());
+    fail(std::string(kind) + " '" + name + "' failed " + doing + " " + target() + ": " + e.what());
   } catch (...) {
-    fail(std::string(kind) + " '" + name + "' failed " + doing + " " + keyframe_text(k, K) +
+    fail(std::string(kind) + " '" + name + "' failed " + doing + " " + target() +
          " with an exception that is not a std::exception");
   }
 }
@@ -40,7 +37,7 @@ EdgeObjective::EdgeObjective(const Renderer& renderer, const Loss& loss, const C
                              const std::vector<Eigen::Isometry3d>& T_world_camera,
                              const std::vector<cv::Mat>& target_images, const Eigen::Isometry3d& T_center,
                              const TransformParams& half_range, int threads, FeatureDomain domain,
-                             RotationPivot pivot, ObjectiveComponentNames names)
+                             RotationPivot pivot, ObjectiveLabels labels)
     : renderer_(renderer),
       loss_(loss),
       edges_(edges),
@@ -50,9 +47,12 @@ EdgeObjective::EdgeObjective(const Renderer& renderer, const Loss& loss, const C
       half_range_(half_range),
       threads_(threads > 0 ? threads : omp_get_max_threads()),
       domain_(domain),
-      names_(std::move(names)) {
+      labels_(std::move(labels)),
+      target_count_(T_world_camera.size()) {
   if (T_world_camera.size() != target_images.size() || T_world_camera.empty())
     fail("internal error: keyframe poses and target images differ in number");
+  if (!labels_.frames.empty() && labels_.frames.size() != T_world_camera.size())
+    fail("internal error: the objective's frame numbers differ in number from its targets");
   if (domain_ == FeatureDomain::Colour && ((needs_ | target_needs_) & kNeedDepth))
     fail("the loss compares depth, which the colour domain does not have; use an edge loss");
   rays_ = make_ray_table(camera, scope_mask);
@@ -82,7 +82,7 @@ EdgeObjective::EdgeObjective(const Renderer& renderer, const Loss& loss, const C
     // Own the image: the features share its data, and the caller's image may go away.
     kf.target_image = target_images[k].clone();
     image_features(kf.target_image, target_needs_, &kf.target);
-    kf.prepared = call_plugin("loss", names_.loss, "preparing the target of", k, T_world_camera.size(),
+    kf.prepared = call_plugin("loss", labels_.loss, "preparing the target of", [&] { return target_text(k); },
                               [&] { return loss_.prepare(kf.target); });
     keyframes_.push_back(std::move(kf));
   }
@@ -122,18 +122,23 @@ Eigen::VectorXd EdgeObjective::unit_point(const Eigen::Isometry3d& T_world_model
   return delta.cwiseQuotient(half_range_);
 }
 
+std::string EdgeObjective::target_text(std::size_t k) const {
+  if (!labels_.frames.empty()) return "frame " + std::to_string(labels_.frames[k]);
+  return "keyframe " + std::to_string(k + 1) + " of " + std::to_string(target_count_);
+}
+
 double EdgeObjective::keyframe_cost(const Eigen::Isometry3d& T_model_camera, std::size_t k, Workspace* ws) const {
-  const std::size_t K = keyframes_.size();
-  call_plugin("renderer", names_.renderer, "rendering", k, K,
+  const auto target = [&] { return target_text(k); };
+  call_plugin("renderer", labels_.renderer, "rendering", target,
               [&] { renderer_.render(rays_, T_model_camera, render_outputs(), &ws->render); });
   image_features(rendered_image(ws->render, &ws->lit), needs_, &ws->features);
-  const double cost = call_plugin("loss", names_.loss, "scoring", k, K, [&] {
+  const double cost = call_plugin("loss", labels_.loss, "scoring", target, [&] {
     return loss_.cost(ws->features, keyframes_[k].target, keyframes_[k].prepared.get());
   });
   // A NaN would be neither better nor worse than anything, and an optimizer would quietly skip or resample it.
   if (!std::isfinite(cost))
-    fail("loss '" + names_.loss + "' returned " + (std::isnan(cost) ? "NaN" : "an infinite cost") + " scoring " +
-         keyframe_text(k, K) + ": a loss's cost must be a finite number");
+    fail("loss '" + labels_.loss + "' returned " + (std::isnan(cost) ? "NaN" : "an infinite cost") + " scoring " +
+         target() + ": a loss's cost must be a finite number");
   return cost;
 }
 
@@ -145,7 +150,7 @@ std::vector<double> EdgeObjective::mean_costs(std::size_t candidates, const Pose
   if (pairs >= 2L * threads_) {
     // One (candidate, keyframe) pair per task: with K = 5 and 100 candidates that is 500 even-sized tasks, which
     // keeps every core busy; the renderer then runs serially inside each task (no nested parallelism). parallel_for
-    // carries the first Error out of the region: a plugin's exception leaving it would end the process.
+    // carries the first exception out of the region: one leaving an OpenMP region would end the process.
     parallel_for(static_cast<int>(pairs), threads_, [&](int p) {
       const std::size_t i = static_cast<std::size_t>(p) / K, k = static_cast<std::size_t>(p) % K;
       costs[p] = keyframe_cost(pose(i, k), k, &workspaces_[omp_get_thread_num()]);

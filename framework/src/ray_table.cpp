@@ -1,9 +1,12 @@
 // make_ray_table: the camera model evaluated once per pixel, so the renderers' hot loops only read rays.
 #include "c3reg/ray_table.h"
 
+#include <omp.h>
+
 #include <string>
 
 #include "c3reg/error.h"
+#include "c3reg/parallel_for.h"
 
 namespace c3reg {
 
@@ -23,8 +26,8 @@ RayTable make_ray_table(const CameraModel& camera, const cv::Mat& mask) {
   table.ray_camera.assign(count, Eigen::Vector3f::Zero());
   table.active.assign(count, 0);
 
-#pragma omp parallel for schedule(static)
-  for (int v = 0; v < height; ++v) {
+  // Rows through parallel_for: the camera is a plugin, and an exception it throws must not leave an OpenMP region.
+  parallel_for(height, omp_get_max_threads(), [&](int v) {
     const uint8_t* mask_row = mask.empty() ? nullptr : mask.ptr<uint8_t>(v);
     for (int u = 0; u < width; ++u) {
       if (mask_row && mask_row[u] == 0) continue;
@@ -34,7 +37,7 @@ RayTable make_ray_table(const CameraModel& camera, const cv::Mat& mask) {
       table.ray_camera[i] = ray.cast<float>();
       table.active[i] = 1;
     }
-  }
+  });
   return table;
 }
 

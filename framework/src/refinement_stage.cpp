@@ -74,7 +74,7 @@ CameraRefinementResult refine_cameras(const RunConfig& run, const Registry& regi
   }
   TransformParams half6;
   half6 << Eigen::Vector3d::Constant(reg.refine_rotation_bound_rad), Eigen::Vector3d::Constant(reg.refine_translation_bound_mm);
-  const auto objective = make_objective_at(run, in, *camera, T_world_camera, targets, T_model_only, half6);
+  const auto objective = make_objective_at(run, in, *camera, T_world_camera, targets, out.frames, T_model_only, half6);
   const CameraTrajectoryModel model(*in.pose_log, seq.hand_eye, times, T_model_only, objective->pivot_model_mm());
 
   // The box: the model's and the hand-eye correction's angles and translations alike (the model takes up what the

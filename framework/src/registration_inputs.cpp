@@ -90,20 +90,21 @@ std::unique_ptr<EdgeObjective> make_stage_objective(const RunConfig& run, const 
   // sigma_px is in the stage's own pixels: the blur, and with it the capture range, is widest in full-resolution
   // terms at the coarsest stage, where the misalignment is largest (a Gaussian pyramid's habit).
   return make_objective_at(run, inputs, *stage_camera(run, inputs, stage), inputs.T_world_camera, inputs.target_images,
-                           T_center, half_range);
+                           inputs.keyframes, T_center, half_range);
 }
 
 std::unique_ptr<EdgeObjective> make_objective_at(const RunConfig& run, const RegistrationInputs& inputs,
                                                  const CameraModel& camera,
                                                  const std::vector<Eigen::Isometry3d>& T_world_camera,
                                                  const std::vector<cv::Mat>& target_images,
-                                                 const Eigen::Isometry3d& T_center, const TransformParams& half_range) {
+                                                 const std::vector<int>& frames, const Eigen::Isometry3d& T_center,
+                                                 const TransformParams& half_range) {
   std::vector<cv::Mat> images_s;
   for (const auto& image : target_images) images_s.push_back(image_at_camera_size(image, camera));
   return std::make_unique<EdgeObjective>(*inputs.renderer, *inputs.loss, camera, mask_at_camera_size(inputs.mask, camera),
                                          run.edges, T_world_camera, images_s, T_center, half_range, run.threads,
                                          inputs.domain, rotation_pivot_from_name(run.registration.pivot),
-                                         ObjectiveComponentNames{run.renderer.name, run.loss.name});
+                                         ObjectiveLabels{run.renderer.name, run.loss.name, frames});
 }
 
 }  // namespace c3reg

@@ -2,9 +2,8 @@
 // `nan_loss` returns NaN on it. Before that call both score as the trivial loss, so a registration gets going and
 // the failure lands inside the parallel scoring of a population, where an escaping exception would end the process.
 #include <atomic>
-#include <cmath>
-#include <cstdio>
 #include <limits>
+#include <memory>
 #include <stdexcept>
 #include <string>
 
@@ -20,7 +19,8 @@ class FaultyLoss : public c3reg_test::TrivialLoss {
   FaultyLoss(Fault fault, long fail_on_call) : fault_(fault), fail_on_call_(fail_on_call) {}
   double cost(const c3reg::KeyframeFeatures& a, const c3reg::KeyframeFeatures& b) const override {
     if (++calls_ == fail_on_call_) {
-      if (fault_ == Fault::Throw) throw std::runtime_error("deliberate failure on call " + std::to_string(fail_on_call_));
+      if (fault_ == Fault::Throw)
+        throw std::runtime_error("deliberate failure on call " + std::to_string(fail_on_call_));
       return std::numeric_limits<double>::quiet_NaN();
     }
     return TrivialLoss::cost(a, b);

@@ -37,11 +37,12 @@ enum class RotationPivot { KeyframeCameras, SeenSurface };
 RotationPivot rotation_pivot_from_name(const std::string& name);  // "cameras" | "seen"; Error otherwise
 const char* rotation_pivot_name(RotationPivot pivot);
 
-// The plugin names an objective's errors give: a loss or renderer that throws, or a loss that returns NaN or inf,
-// is reported by name with the keyframe it was scoring (a loss's cost must be a finite number).
-struct ObjectiveComponentNames {
+// What an objective's errors name: a loss or renderer that throws, or a loss that returns NaN or inf (a loss's cost
+// must be a finite number), is reported by its plugin name with the video frame of the target it was scoring.
+struct ObjectiveLabels {
   std::string renderer = "renderer";
   std::string loss = "loss";
+  std::vector<int> frames;  // the video frame of each target; empty = "keyframe k of K"
 };
 
 struct ObjectiveKeyframe {
@@ -60,7 +61,7 @@ class EdgeObjective {
                 const EdgeSettings& edges, const std::vector<Eigen::Isometry3d>& T_world_camera,
                 const std::vector<cv::Mat>& target_images, const Eigen::Isometry3d& T_center,
                 const TransformParams& half_range, int threads, FeatureDomain domain = FeatureDomain::Depth,
-                RotationPivot pivot = RotationPivot::KeyframeCameras, ObjectiveComponentNames names = {});
+                RotationPivot pivot = RotationPivot::KeyframeCameras, ObjectiveLabels labels = {});
 
   // T_world_model of a point of the unit box.
   Eigen::Isometry3d model_transform(const Eigen::VectorXd& x_unit) const;
@@ -105,6 +106,7 @@ class EdgeObjective {
     KeyframeFeatures features;
   };
   double keyframe_cost(const Eigen::Isometry3d& T_model_camera, std::size_t k, Workspace* ws) const;
+  std::string target_text(std::size_t k) const;  // "frame 40", or "keyframe 4 of 5" without frame numbers
   // Mean over keyframes of each candidate, pose(i, k) giving candidate i's keyframe-k camera in the model frame.
   template <typename PoseOf>
   std::vector<double> mean_costs(std::size_t candidates, const PoseOf& pose) const;
@@ -122,7 +124,8 @@ class EdgeObjective {
   Eigen::Vector3d pivot_model_mm_;  // see RotationPivot; in the model frame at T_center
   int threads_;
   FeatureDomain domain_;
-  ObjectiveComponentNames names_;
+  ObjectiveLabels labels_;
+  std::size_t target_count_;  // K, known before keyframes_ is filled (for errors while preparing the targets)
   cv::Mat light_gain_;  // colour domain: (r_ref · ray z)² per pixel, so lit = shading · gain / z² (see rendered_image)
   mutable std::vector<Workspace> workspaces_;  // one per thread
 };

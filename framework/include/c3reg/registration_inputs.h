@@ -63,12 +63,13 @@ TransformParams stage_half_range(const RegistrationSettings& settings, std::size
 std::unique_ptr<EdgeObjective> make_stage_objective(const RunConfig& run, const RegistrationInputs& inputs,
                                                     std::size_t stage, const Eigen::Isometry3d& T_center,
                                                     const TransformParams& half_range);
-// The same for any camera (at its scale), keyframe poses and full-size target images: the camera refinement's own
-// keyframes, spread over the whole video.
+// The same for any camera (at its scale), keyframe poses and full-size target images of the video frames `frames`
+// (what its errors name): the camera refinement's own keyframes, spread over the whole video.
 std::unique_ptr<EdgeObjective> make_objective_at(const RunConfig& run, const RegistrationInputs& inputs,
                                                  const CameraModel& camera,
                                                  const std::vector<Eigen::Isometry3d>& T_world_camera,
                                                  const std::vector<cv::Mat>& target_images,
-                                                 const Eigen::Isometry3d& T_center, const TransformParams& half_range);
+                                                 const std::vector<int>& frames, const Eigen::Isometry3d& T_center,
+                                                 const TransformParams& half_range);
 
 }  // namespace c3reg

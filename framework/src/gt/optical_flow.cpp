@@ -1,10 +1,13 @@
 // Flow by reprojection: each current pixel's surface point is moved into the previous camera and projected.
 #include "c3reg/gt/optical_flow.h"
 
+#include <omp.h>
+
 #include <cmath>
 #include <limits>
 
 #include "c3reg/error.h"
+#include "c3reg/parallel_for.h"
 
 namespace c3reg::gt {
 
@@ -38,8 +41,8 @@ cv::Mat optical_flow_to_previous(const CameraModel& camera, const RayTable& rays
   cv::Mat flow(H, W, CV_32FC2, cv::Scalar(no_value, no_value));
   const Eigen::Matrix3d R = T_previous_current.linear();
   const Eigen::Vector3d t = T_previous_current.translation();
-#pragma omp parallel for schedule(dynamic, 8)
-  for (int v = 0; v < H; ++v) {
+  // Rows through parallel_for: the camera is a plugin, and an exception it throws must not leave an OpenMP region.
+  parallel_for(H, omp_get_max_threads(), [&](int v) {
     for (int u = 0; u < W; ++u) {
       const float z = depth_current_mm.at<float>(v, u);
       const Eigen::Vector3f& ray = rays.ray_camera[rays.index(u, v)];
@@ -53,7 +56,7 @@ cv::Mat optical_flow_to_previous(const CameraModel& camera, const RayTable& rays
       if (!visible_in_previous(depth_previous_mm, pixel, P_previous.z(), visibility)) continue;
       flow.at<cv::Vec2f>(v, u) = cv::Vec2f(static_cast<float>(pixel.x() - u), static_cast<float>(pixel.y() - v));
     }
-  }
+  });
   return flow;
 }
 

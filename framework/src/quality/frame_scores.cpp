@@ -31,7 +31,7 @@ FrameScores score_frames(const Renderer& renderer, const Loss& loss, const std::
                          const std::vector<int>& frames, const std::vector<int>& keyframes,
                          const std::vector<Eigen::Isometry3d>& T_world_camera,
                          const std::function<cv::Mat(int)>& target_image, const Eigen::Isometry3d& T_world_model,
-                         int threads) {
+                         int threads, const ObjectiveLabels& labels) {
   if (frames.size() != T_world_camera.size()) fail("internal error: score_frames: frames and poses differ in number");
   FrameScores out;
   out.scale = scale;
@@ -44,8 +44,10 @@ FrameScores score_frames(const Renderer& renderer, const Loss& loss, const std::
     std::vector<Eigen::Isometry3d> poses(T_world_camera.begin() + first, T_world_camera.begin() + last);
     std::vector<cv::Mat> targets;
     for (std::size_t i = first; i < last; ++i) targets.push_back(image_at_camera_size(target_image(frames[i]), *stage_camera));
+    ObjectiveLabels chunk_labels = labels;  // the chunk's own frames, for what an error names
+    chunk_labels.frames.assign(frames.begin() + first, frames.begin() + last);
     EdgeObjective objective(renderer, loss, *stage_camera, mask, edges, poses, targets, T_world_model,
-                            TransformParams::Ones(), threads, domain);
+                            TransformParams::Ones(), threads, domain, RotationPivot::KeyframeCameras, chunk_labels);
     const std::vector<double> costs = objective.keyframe_costs(T_world_model);
     for (std::size_t i = first; i < last; ++i) {
       out.frames.push_back(frames[i]);
@@ -63,7 +65,8 @@ FrameScores score_frames(const Renderer& renderer, const Loss& loss, const std::
   // A frame is suspect when it is an outlier among the frames (5 robust standard deviations) and worse than every
   // keyframe, whose alignment the search itself made as good as it could.
   const double threshold = out.median + 5 * 1.4826 * out.mad;
-  for (double l : out.loss) out.suspect.push_back(!std::isfinite(l) || (l > threshold && l > out.keyframe_max));
+  // Every loss is finite: the objective refuses a non-finite cost with an error naming the loss and the frame.
+  for (double l : out.loss) out.suspect.push_back(l > threshold && l > out.keyframe_max);
   return out;
 }
 

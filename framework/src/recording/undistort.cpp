@@ -1,13 +1,17 @@
 // The omni -> pinhole remap table and its resampling of each image kind (RGB, masks, depth, normals, flow).
 #include "c3reg/recording/undistort.h"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <vector>
 #include <opencv2/imgproc.hpp>
 
 #include "c3reg/error.h"
+#include "c3reg/parallel_for.h"
 
 namespace c3reg {
 
@@ -70,8 +74,9 @@ UndistortMap::UndistortMap(std::shared_ptr<const CameraModel> omni, const cv::Ma
   map_y_.create(h, w, CV_32F);
   valid_ = cv::Mat::zeros(h, w, CV_8U);
   nearest_.assign(static_cast<std::size_t>(w) * h, -1);
-#pragma omp parallel for schedule(static)
-  for (int v = 0; v < h; ++v)
+  // Rows through parallel_for, here and below: the cameras are plugins, and an exception one throws must not leave
+  // an OpenMP region.
+  parallel_for(h, omp_get_max_threads(), [&](int v) {
     for (int u = 0; u < w; ++u) {
       Eigen::Vector2d q;
       // Invalid pixels point far outside the source, so cv::remap's constant border makes them 0 as well.
@@ -88,6 +93,7 @@ UndistortMap::UndistortMap(std::shared_ptr<const CameraModel> omni, const cv::Ma
       map_x_.at<float>(v, u) = qx;
       map_y_.at<float>(v, u) = qy;
     }
+  });
 }
 
 cv::Mat UndistortMap::linear(const cv::Mat& image) const {
@@ -157,8 +163,7 @@ cv::Mat UndistortMap::flow(const cv::Mat& flow_px, double edge_px) const {
   const cv::Mat sampled = nearest(flow_px);
   cv::Mat out(sampled.size(), CV_32FC2, cv::Scalar::all(nan));
   const int w = pinhole_.width_px, h = pinhole_.height_px;
-#pragma omp parallel for schedule(static)
-  for (int v = 0; v < h; ++v)
+  parallel_for(h, omp_get_max_threads(), [&](int v) {
     for (int u = 0; u < w; ++u) {
       if (!valid_.at<uint8_t>(v, u)) continue;
       const Eigen::Vector2d q(map_x_.at<float>(v, u), map_y_.at<float>(v, u));
@@ -183,13 +188,14 @@ cv::Mat UndistortMap::flow(const cv::Mat& flow_px, double edge_px) const {
       if (iu < 0 || iu >= w || iv < 0 || iv >= h || !valid_.at<uint8_t>(iv, iu)) continue;
       out.at<cv::Vec2f>(v, u) = cv::Vec2f(static_cast<float>(p_previous.x() - u), static_cast<float>(p_previous.y() - v));
     }
+  });
   return out;
 }
 
 double UndistortMap::max_round_trip_error_px() const {
-  double worst = 0;
-#pragma omp parallel for schedule(static) reduction(max : worst)
-  for (int v = 0; v < pinhole_.height_px; ++v)
+  std::vector<double> row_worst(static_cast<std::size_t>(pinhole_.height_px), 0.0);
+  parallel_for(pinhole_.height_px, omp_get_max_threads(), [&](int v) {
+    double& worst = row_worst[static_cast<std::size_t>(v)];
     for (int u = 0; u < pinhole_.width_px; ++u) {
       if (!valid_.at<uint8_t>(v, u)) continue;
       Eigen::Vector3d ray;
@@ -201,7 +207,8 @@ double UndistortMap::max_round_trip_error_px() const {
       }
       worst = std::max(worst, (back - Eigen::Vector2d(u, v)).norm());
     }
-  return worst;
+  });
+  return row_worst.empty() ? 0.0 : *std::max_element(row_worst.begin(), row_worst.end());
 }
 
 }  // namespace c3reg

@@ -36,7 +36,7 @@ FrameScores score_frames(const Renderer& renderer, const Loss& loss, const std::
                          const EdgeSettings& edges, FeatureDomain domain, double scale, const std::vector<int>& frames,
                          const std::vector<int>& keyframes, const std::vector<Eigen::Isometry3d>& T_world_camera,
                          const std::function<cv::Mat(int)>& target_image, const Eigen::Isometry3d& T_world_model,
-                         int threads);
+                         int threads, const ObjectiveLabels& labels = {});
 
 std::string frame_scores_csv(const FrameScores& scores);
 cv::Mat frame_scores_chart(const FrameScores& scores, const std::string& loss_name);
