@@ -61,12 +61,16 @@ TEST_CASE("a binding's spec takes the struct's default, and filling writes each 
   CHECK(t.list == std::vector<double>{3, 4, 5});
 }
 
-TEST_CASE("the framework's sections default to what their structs hold, so code and config agree") {
+TEST_CASE("the framework's sections give the documented defaults, in the schema and in code alike") {
   // edges.sigma_px was 2.0 in EdgeSettings and 3.0 in the schema: a struct built in code blurred less than a run.
-  CHECK(std::stod(schema_default("edges", "sigma_px")) == c3reg::EdgeSettings{}.sigma_px);
-  CHECK(std::stod(schema_default("quality", "edge_error_px")) == c3reg::QualitySettings{}.edge_error_px);
-  CHECK(std::stol(schema_default("keyframes", "K")) == c3reg::KeyframeSettings{}.K);
-  CHECK(schema_default("registration", "pivot") == c3reg::RegistrationSettings{}.pivot);
+  // The values are README's and the template's (configs/templates/register.yaml).
+  CHECK(c3reg::EdgeSettings{}.sigma_px == 3.0);
+  CHECK(schema_default("edges", "sigma_px") == "3");
+  CHECK(c3reg::QualitySettings{}.edge_error_px == 0.5);
+  CHECK(schema_default("quality", "edge_error_px") == "0.5");
+  CHECK(c3reg::KeyframeSettings{}.K == 5);
+  CHECK(schema_default("keyframes", "K") == "5");
+  CHECK(schema_default("registration", "pivot") == "cameras");
 
   const c3reg::RunConfig run =
       c3reg::resolve_run_config(Config::from_string("loss: edge_product\n", "run.yaml"), c3reg_test::test_registry());
@@ -76,18 +80,23 @@ TEST_CASE("the framework's sections default to what their structs hold, so code 
   CHECK(run.quality.min_stage_image_px == c3reg::QualitySettings{}.min_stage_image_px);
 }
 
-TEST_CASE("every key of the edges, keyframes and quality sections fills its own member") {
+TEST_CASE("every key of the keyframes, edges, registration and quality sections fills its own member") {
   // Each value differs from its default and from the others of its type, so a binding to the wrong member shows.
   const std::string yaml = R"(keyframes: {K: 4, interval: 9, first: 2, select: edges, candidates_per_window: 6}
 edges: {sigma_px: 1.5, canny_low: 0.03, canny_high: 0.2, aperture: 5, log_depth: false, max_depth_mm: 80,
         border_erosion_px: 3, intensity_canny_low: 0.25, intensity_canny_high: 0.6}
-quality: {uncertainty: false, uncertainty_tiles: 3, uncertainty_step: 0.4, edge_error_px: 0.35, frame_scores: false,
+quality: {uncertainty: false, uncertainty_tiles: 3, uncertainty_step: 0.4, edge_error_px: 0.35,
           frame_scale: 0.2, frame_stride: 5, max_rotation_3sigma_deg: 0.7, max_translation_3sigma_mm: 0.8,
           min_stage_image_px: 40}
-registration: {rotation_bound_rad: 0.07, translation_bound_mm: 5, scales: [0.5, 1], refine_keyframes: 10,
-               refine_time_bound_s: 0.3, face_recentres: 1}
+registration: {rotation_bound_rad: 0.07, translation_bound_mm: 5, scales: [0.5, 1], stage_shrink: 0.3,
+               simplify_px: 0.6, write_overlays: false, domain: colour, candidates: 3, pivot: seen,
+               face_fraction: 0.9, face_recentres: 1, refine: model+time_offset, refine_keyframes: 10,
+               refine_scale: 0.45, refine_rotation_bound_rad: 0.02, refine_translation_bound_mm: 2.5,
+               refine_time_bound_s: 0.15, refine_min_observable: 0.25}
+loss: edge_ncc
 )";
-  const c3reg::RunConfig run = c3reg::resolve_run_config(Config::from_string(yaml, "run.yaml"), c3reg_test::test_registry());
+  const c3reg::RunConfig run =
+      c3reg::resolve_run_config(Config::from_string(yaml, "run.yaml"), c3reg_test::test_registry());
   const auto& k = run.keyframes;
   CHECK((k.K == 4 && k.interval == 9 && k.first == 2 && k.select == "edges" && k.candidates_per_window == 6));
   const auto& e = run.edges;
@@ -102,10 +111,14 @@ registration: {rotation_bound_rad: 0.07, translation_bound_mm: 5, scales: [0.5, 
   CHECK(e.intensity_canny_high == 0.6);
   const auto& q = run.quality;
   CHECK((!q.uncertainty && q.uncertainty_tiles == 3 && q.uncertainty_step == 0.4 && q.edge_error_px == 0.35));
-  CHECK((!q.frame_scores && q.frame_scale == 0.2 && q.frame_stride == 5));
+  CHECK((q.frame_scores && q.frame_scale == 0.2 && q.frame_stride == 5));  // frame_scores left at its default
   CHECK((q.max_rotation_3sigma_deg == 0.7 && q.max_translation_3sigma_mm == 0.8 && q.min_stage_image_px == 40));
   const auto& r = run.registration;
   CHECK((r.rotation_bound_rad == 0.07 && r.translation_bound_mm == 5));
   CHECK(r.scales == std::vector<double>{0.5, 1});
-  CHECK((r.refine_keyframes == 10 && r.refine_time_bound_s == 0.3 && r.face_recentres == 1));
+  CHECK((r.stage_shrink == 0.3 && r.simplify_px == 0.6 && !r.write_overlays && r.domain == "colour"));
+  CHECK((r.candidates == 3 && r.pivot == "seen" && r.face_fraction == 0.9 && r.face_recentres == 1));
+  CHECK((r.refine == "model+time_offset" && r.refine_keyframes == 10 && r.refine_scale == 0.45));
+  CHECK((r.refine_rotation_bound_rad == 0.02 && r.refine_translation_bound_mm == 2.5));
+  CHECK((r.refine_time_bound_s == 0.15 && r.refine_min_observable == 0.25));
 }

@@ -45,15 +45,15 @@ const SettingBindings<KeyframeSettings>& keyframe_bindings() {
   static const SettingBindings<KeyframeSettings> bindings = {
       bind_int(&KeyframeSettings::K, "K", 1, 10000, "number of keyframes"),
       bind_int(&KeyframeSettings::interval, "interval", 0, 100000000,
-                "keyframe interval δ in frames; 0 = num_frames / K"),
+               "keyframe interval δ in frames; 0 = num_frames / K"),
       bind_int(&KeyframeSettings::first, "first", -1, 100000000,
-                "index of the first keyframe; -1 = δ / 2 (select: interval)"),
+               "index of the first keyframe; -1 = δ / 2 (select: interval)"),
       bind_choice(&KeyframeSettings::select, "select", {"interval", "edges"},
-                "interval: every δ-th frame (the paper); edges: one frame per window of num_frames / K, "
-                "chosen so that the keyframes' target edges together constrain in-plane shift, roll and "
-                "zoom best (D-optimal, keyframe_selection.h)"),
+                  "interval: every δ-th frame (the paper); edges: one frame per window of num_frames / K, "
+                  "chosen so that the keyframes' target edges together constrain in-plane shift, roll and "
+                  "zoom best (D-optimal, keyframe_selection.h)"),
       bind_int(&KeyframeSettings::candidates_per_window, "candidates_per_window", 1, 100000,
-                "select: edges: frames scored per window (each costs one target depth and its edges)"),
+               "select: edges: frames scored per window (each costs one target depth and its edges)"),
   };
   return bindings;
 }
@@ -61,21 +61,21 @@ const SettingBindings<KeyframeSettings>& keyframe_bindings() {
 const SettingBindings<EdgeSettings>& edge_bindings() {
   static const SettingBindings<EdgeSettings> bindings = {
       bind_double(&EdgeSettings::sigma_px, "sigma_px", 0, 10, "px",
-                "Gaussian blur of the binary edges, in each stage's pixels"),
+                  "Gaussian blur of the binary edges, in each stage's pixels"),
       bind_double(&EdgeSettings::canny_low, "canny_low", 0, 1e6, "",
-                "Canny low threshold (per-pixel derivative of log depth)"),
+                  "Canny low threshold (per-pixel derivative of log depth)"),
       bind_double(&EdgeSettings::canny_high, "canny_high", 0, 1e6, "", "Canny high threshold"),
       bind_int(&EdgeSettings::aperture, "aperture", 3, 7, "Sobel aperture (3, 5 or 7)"),
       bind_bool(&EdgeSettings::log_depth, "log_depth",
                 "run Canny on log depth, so a per-frame scale error does not matter"),
       bind_double(&EdgeSettings::max_depth_mm, "max_depth_mm", 1, 1e5, "mm",
-                "depth is clamped here; no hit reads as this far"),
+                  "depth is clamped here; no hit reads as this far"),
       bind_int(&EdgeSettings::border_erosion_px, "border_erosion_px", 0, 1000,
-                "edges this close to the scope mask border are ignored"),
+               "edges this close to the scope mask border are ignored"),
       bind_double(&EdgeSettings::intensity_canny_low, "intensity_canny_low", 0, 1e6, "",
-                "colour domain: Canny low threshold (per-pixel derivative of log linear intensity)"),
+                  "colour domain: Canny low threshold (per-pixel derivative of log linear intensity)"),
       bind_double(&EdgeSettings::intensity_canny_high, "intensity_canny_high", 0, 1e6, "",
-                "colour domain: Canny high threshold"),
+                  "colour domain: Canny high threshold"),
   };
   return bindings;
 }
@@ -83,56 +83,56 @@ const SettingBindings<EdgeSettings>& edge_bindings() {
 const SettingBindings<RegistrationSettings>& registration_bindings() {
   static const SettingBindings<RegistrationSettings> bindings = {
       bind_double(&RegistrationSettings::rotation_bound_rad, "rotation_bound_rad", 1e-6, 3.2, "rad",
-                "± bound of each Euler angle about T_initial"),
+                  "± bound of each Euler angle about T_initial"),
       bind_double(&RegistrationSettings::translation_bound_mm, "translation_bound_mm", 1e-6, 1e4, "mm",
-                "± bound of each translation about T_initial"),
+                  "± bound of each translation about T_initial"),
       bind_doubles(&RegistrationSettings::scales, "scales", default_scales_text(), -1, "",
-                "image scale of each stage (1 = full resolution); the default gives stage images about "
-                "169, 338 and 675 px wide at 1350 px (stage_schedule.h)"),
+                   "image scale of each stage (1 = full resolution); the default gives stage images about "
+                   "169, 338 and 675 px wide at 1350 px (stage_schedule.h)"),
       bind_double(&RegistrationSettings::stage_shrink, "stage_shrink", 1e-3, 1, "",
-                "each later stage searches bounds × this about the last result"),
+                  "each later stage searches bounds × this about the last result"),
       bind_double(&RegistrationSettings::simplify_px, "simplify_px", 0, 10, "px",
-                "each stage renders the mesh simplified (meshoptimizer) so that no surface moves by more "
-                "than this many of the stage's pixels at the keyframes' nearest target depth; 0 = the full "
-                "mesh (depth domain only)"),
+                  "each stage renders the mesh simplified (meshoptimizer) so that no surface moves by more "
+                  "than this many of the stage's pixels at the keyframes' nearest target depth; 0 = the full "
+                  "mesh (depth domain only)"),
       bind_bool(&RegistrationSettings::write_overlays, "write_overlays",
                 "write PNG overlays of target and rendered edges per keyframe"),
       bind_choice(&RegistrationSettings::domain, "domain", {"depth", "colour"},
-                "depth: edges of estimated vs rendered depth (the paper); colour: edges of the grey frame "
-                "vs a Lambertian render with the light at the camera (the paper's baseline)"),
+                  "depth: edges of estimated vs rendered depth (the paper); colour: edges of the grey frame "
+                  "vs a Lambertian render with the light at the camera (the paper's baseline)"),
       bind_int(&RegistrationSettings::candidates, "candidates", 1, 20,
-                "starts each later stage runs from: the best distinct points the stage before evaluated (no "
-                "one inside another's box); the lowest loss wins. 1 = refine the previous stage's result only"),
+               "starts each later stage runs from: the best distinct points the stage before evaluated (no "
+               "one inside another's box); the lowest loss wins. 1 = refine the previous stage's result only"),
       bind_choice(&RegistrationSettings::pivot, "pivot", {"cameras", "seen"},
-                "what a candidate's rotation turns about: the keyframe cameras' mean position, or the "
-                "centroid of the surface they see at the stage's centre (less trade-off between rotation "
-                "and translation)"),
+                  "what a candidate's rotation turns about: the keyframe cameras' mean position, or the "
+                  "centroid of the surface they see at the stage's centre (less trade-off between rotation "
+                  "and translation)"),
       bind_double(&RegistrationSettings::face_fraction, "face_fraction", 0.5, 1, "",
-                "a stage whose result lies beyond this fraction of a bound ended at a face of its box"),
+                  "a stage whose result lies beyond this fraction of a bound ended at a face of its box"),
       bind_int(&RegistrationSettings::face_recentres, "face_recentres", 0, 20,
-                "a stage that ends at a face is run again about its result, with the same bounds, up to this "
-                "many times (a start outside the box, as a careless manual alignment gives)"),
-      bind_choice(&RegistrationSettings::refine, "refine", {"model", "model+handeye", "model+time_offset",
-                "model+handeye+time_offset"},
-                "what the registration refines: the model transform alone, or after its stages, jointly "
-                "with the hand-eye X and/or the pose-log time offset (sequence.pose_start_time_s), over "
-                "keyframes spread through the whole video; result.yaml's refinement section has the refined "
-                "X and offset, their uncertainty and what the trajectory cannot observe, and rendergt uses them"),
+               "a stage that ends at a face is run again about its result, with the same bounds, up to this "
+               "many times (a start outside the box, as a careless manual alignment gives)"),
+      bind_choice(&RegistrationSettings::refine, "refine",
+                  {"model", "model+handeye", "model+time_offset", "model+handeye+time_offset"},
+                  "what the registration refines: the model transform alone, or after its stages, jointly "
+                  "with the hand-eye X and/or the pose-log time offset (sequence.pose_start_time_s), over "
+                  "keyframes spread through the whole video; result.yaml's refinement section has the refined "
+                  "X and offset, their uncertainty and what the trajectory cannot observe, and rendergt uses them"),
       bind_int(&RegistrationSettings::refine_keyframes, "refine_keyframes", 3, 10000,
-                "keyframes of the joint refinement, evenly from first to last frame"),
+               "keyframes of the joint refinement, evenly from first to last frame"),
       bind_double(&RegistrationSettings::refine_scale, "refine_scale", 0, 1, "",
-                "image scale of the joint refinement; 0 = the last stage's"),
+                  "image scale of the joint refinement; 0 = the last stage's"),
       bind_double(&RegistrationSettings::refine_rotation_bound_rad, "refine_rotation_bound_rad", 1e-6, 0.5, "rad",
-                "± bound of the joint refinement's angles: the model's about its result, the hand-eye "
-                "correction's about the config's X"),
+                  "± bound of the joint refinement's angles: the model's about its result, the hand-eye "
+                  "correction's about the config's X"),
       bind_double(&RegistrationSettings::refine_translation_bound_mm, "refine_translation_bound_mm", 1e-6, 100, "mm",
-                "± bound of the joint refinement's translations (model and hand-eye correction)"),
+                  "± bound of the joint refinement's translations (model and hand-eye correction)"),
       bind_double(&RegistrationSettings::refine_time_bound_s, "refine_time_bound_s", 1e-6, 10, "s",
-                "± bound of the time offset about sequence.pose_start_time_s (after c3reg sync)"),
+                  "± bound of the time offset about sequence.pose_start_time_s (after c3reg sync)"),
       bind_double(&RegistrationSettings::refine_min_observable, "refine_min_observable", 0, 1, "",
-                "a hand-eye or time parameter whose effect on the keyframe cameras the other parameters "
-                "reproduce but for this fraction is not observable from the trajectory: it is kept at the "
-                "config's value, and the result says so"),
+                  "a hand-eye or time parameter whose effect on the keyframe cameras the other parameters "
+                  "reproduce but for this fraction is not observable from the trajectory: it is kept at the "
+                  "config's value, and the result says so"),
   };
   return bindings;
 }
@@ -143,22 +143,22 @@ const SettingBindings<QualitySettings>& quality_bindings() {
                 "estimate each parameter's standard deviation at the result (block jackknife over image tiles "
                 "of every keyframe, linearized with the loss's curvature)"),
       bind_int(&QualitySettings::uncertainty_tiles, "uncertainty_tiles", 2, 16,
-                "the jackknife's blocks: tiles × tiles per keyframe image"),
+               "the jackknife's blocks: tiles × tiles per keyframe image"),
       bind_double(&QualitySettings::uncertainty_step, "uncertainty_step", 0.01, 1, "",
-                "finite-difference step of the curvature, as a fraction of the last stage's bounds"),
+                  "finite-difference step of the curvature, as a fraction of the last stage's bounds"),
       bind_double(&QualitySettings::edge_error_px, "edge_error_px", 0, 100, "px",
-                "the uncertainty's resolution term: a systematic misplacement of every rendered edge by this "
-                "much at the finest stage (what no spread within the data shows)"),
+                  "the uncertainty's resolution term: a systematic misplacement of every rendered edge by this "
+                  "much at the finest stage (what no spread within the data shows)"),
       bind_bool(&QualitySettings::frame_scores, "frame_scores",
                 "score the alignment of every frame of the video, not only the keyframes"),
       bind_double(&QualitySettings::frame_scale, "frame_scale", 0.01, 1, "", "image scale of the per-frame scores"),
       bind_int(&QualitySettings::frame_stride, "frame_stride", 1, 100000, "score every n-th frame"),
       bind_double(&QualitySettings::max_rotation_3sigma_deg, "max_rotation_3sigma_deg", 0, 180, "deg",
-                "the verdict calls a rotation weakly constrained when 3σ exceeds this"),
+                  "the verdict calls a rotation weakly constrained when 3σ exceeds this"),
       bind_double(&QualitySettings::max_translation_3sigma_mm, "max_translation_3sigma_mm", 0, 1e4, "mm",
-                "the verdict calls a translation weakly constrained when 3σ exceeds this"),
+                  "the verdict calls a translation weakly constrained when 3σ exceeds this"),
       bind_int(&QualitySettings::min_stage_image_px, "min_stage_image_px", 1, 100000,
-                "the verdict names a stage whose image is smaller than this on its short side"),
+               "the verdict names a stage whose image is smaller than this on its short side"),
   };
   return bindings;
 }
