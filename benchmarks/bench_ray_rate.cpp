@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <functional>
 #include <memory>
 #include <string>
@@ -23,7 +24,7 @@
 #include "c3reg/machine.h"
 #include "c3reg/mesh.h"
 #include "c3reg/ray_table.h"
-#include "c3reg/synth/centerline.h"
+#include "c3reg/error.h"
 #include "c3reg/synth/trajectory.h"
 #include "embree_renderer.h"
 #include "olympus_cf_hq190l.h"
@@ -74,15 +75,16 @@ RTCIntersectContext context(bool coherent) {
   return c;
 }
 
-// One ray at a time, in row order; tfar_z_mm > 0 ends each ray at that camera-frame depth.
-float trace_single(RTCScene scene, const ModelRays& m, const std::vector<float>& ray_z, float tfar_z_mm = 0) {
+// One ray at a time, in row order; tfar_z_mm > 0 ends each ray at that camera-frame depth (a ray at or past 90°
+// off axis, z <= 0, never reaches a positive depth and is traced in full).
+float trace_single(RTCScene scene, const ModelRays& m, float tfar_z_mm = 0) {
   RTCIntersectContext c = context(false);
   float sum = 0;
   for (std::size_t i = 0; i < m.ox.size(); ++i) {
     RTCRayHit rh;
     rh.ray.org_x = m.ox[i], rh.ray.org_y = m.oy[i], rh.ray.org_z = m.oz[i];
     rh.ray.dir_x = m.dx[i], rh.ray.dir_y = m.dy[i], rh.ray.dir_z = m.dz[i];
-    rh.ray.tnear = 1e-4f, rh.ray.tfar = tfar_z_mm > 0 ? tfar_z_mm / ray_z[i] : 1e30f;
+    rh.ray.tnear = 1e-4f, rh.ray.tfar = tfar_z_mm > 0 && m.z[i] > 0 ? tfar_z_mm / m.z[i] : 1e30f;
     rh.ray.time = 0, rh.ray.mask = ~0u, rh.ray.id = 0, rh.ray.flags = 0;
     rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
     rtcIntersect1(scene, &c, &rh);
@@ -134,9 +136,16 @@ float trace_packets8(RTCScene scene, const ModelRays& m) {
   return sum;
 }
 
+// Embree reports failures only through this callback: a failed call would otherwise time as plausible nonsense.
+void on_device_error(void*, RTCError code, const char* message) {
+  std::fprintf(stderr, "bench_ray_rate: embree error %d: %s\n", static_cast<int>(code), message ? message : "");
+  std::exit(1);
+}
+
 RTCScene bare_scene(RTCDevice device, const c3reg::Mesh& mesh, std::vector<float>* vertices) {
   vertices->assign(4 * mesh.vertices_mm.size(), 0.f);
-  for (std::size_t v = 0; v < mesh.vertices_mm.size(); ++v) std::copy_n(mesh.vertices_mm[v].data(), 3, &(*vertices)[4 * v]);
+  for (std::size_t v = 0; v < mesh.vertices_mm.size(); ++v)
+    std::copy_n(mesh.vertices_mm[v].data(), 3, &(*vertices)[4 * v]);
   RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
   rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, vertices->data(), 0, 4 * sizeof(float),
                              mesh.vertices_mm.size());
@@ -164,6 +173,7 @@ int main(int argc, char** argv) {
     const std::string mesh_path = argv[1];
     const double scale = argc > 2 ? std::stod(argv[2]) : 0.125;
     const int repetitions = argc > 3 ? std::stoi(argv[3]) : 20;
+    if (!(scale > 0 && scale <= 1) || repetitions < 1) c3reg::fail("SCALE must be in (0, 1] and REPETITIONS >= 1");
     omp_set_num_threads(1);
     // As the renderer does around its tiles: denormals in Embree's traversal are slow.
     _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
@@ -176,13 +186,7 @@ int main(int argc, char** argv) {
     std::shared_ptr<const c3reg::CameraModel> camera = full;
     if (scale != 1) camera = std::make_shared<c3reg::ScaledCamera>(full, scale);
     const c3reg::Mesh mesh = c3reg::load_obj(mesh_path);
-    const auto centerline = argc > 4 ? c3reg::synth::resample_polyline(c3reg::synth::read_centerline(argv[4]), 1.0)
-                                     : c3reg::synth::estimate_centerline(mesh, 1.0);
-    const auto radius = c3reg::synth::estimate_lumen_radius(mesh, centerline);
-    c3reg::synth::TrajectorySettings ts;
-    ts.start_offset_mm = 0.4 * c3reg::synth::polyline_length(centerline);
-    const Eigen::Isometry3d pose =
-        c3reg::synth::make_trajectory(centerline, radius, c3reg::synth::TrajectoryType::Simple, {0.0}, ts)[0];
+    const Eigen::Isometry3d pose = c3reg::synth::pose_down_lumen(mesh, argc > 4 ? argv[4] : "");
     const c3reg::RayTable rays = c3reg::make_ray_table(*camera, cv::Mat());
     const ModelRays m = model_rays(rays, pose);
     const double n_rays = static_cast<double>(m.ox.size());
@@ -190,6 +194,8 @@ int main(int argc, char** argv) {
     c3reg::EmbreeRenderer renderer;
     renderer.set_mesh(mesh);
     RTCDevice device = rtcNewDevice(nullptr);
+    if (!device) c3reg::fail("cannot create an Embree device");
+    rtcSetDeviceErrorFunction(device, on_device_error, nullptr);
     std::vector<float> vertices;
     RTCScene scene = bare_scene(device, mesh, &vertices);
 
@@ -197,27 +203,33 @@ int main(int argc, char** argv) {
     std::printf("mesh: %s (%zu triangles)\n", mesh_path.c_str(), mesh.faces.size());
     std::printf("image: %dx%d (scale %g), %.0f active rays, one thread, medians of %d\n", rays.width_px,
                 rays.height_px, scale, n_rays, repetitions);
-    std::printf("%-44s %10s %12s %10s\n", "what", "ms", "Mrays/s", "vs best");
-    struct Row {
+    std::printf("%-44s %10s %12s %16s\n", "what", "ms", "Mrays/s", "vs fastest bare");
+    struct Timing {
       std::string what;
       double ms;
+      bool full_bare_loop;  // a bare Embree loop over the whole rays: what "fastest bare" is taken over
     };
-    std::vector<Row> rowsv;
+    std::vector<Timing> timings;
     c3reg::RenderResult result;
     volatile float sink = 0;
     std::vector<RTCRayHit> stream;
-    rowsv.push_back({"renderer, depth only (packets of " + std::to_string(renderer.packet_width()) + ")",
-                     median_ms([&] { renderer.render(rays, pose, c3reg::kRenderDepth, &result); }, repetitions)});
-    rowsv.push_back({"bare rtcIntersect1, row order", median_ms([&] { sink = trace_single(scene, m, m.z); }, repetitions)});
-    for (float z : {100.f, 50.f, 30.f})
-      rowsv.push_back({"bare rtcIntersect1, ended at depth " + std::to_string(int(z)) + " mm",
-                       median_ms([&] { sink = trace_single(scene, m, m.z, z); }, repetitions)});
-    rowsv.push_back({"bare rtcIntersect8, row runs of 8", median_ms([&] { sink = trace_packets8(scene, m); }, repetitions)});
-    rowsv.push_back({"bare rtcIntersect1M, one stream", median_ms([&] { sink = trace_stream(scene, m, &stream); }, repetitions)});
-    double best = 1e300;
-    for (const auto& r : rowsv) best = std::min(best, r.ms);
-    for (const auto& r : rowsv)
-      std::printf("%-44s %10.3f %12.3f %9.2fx\n", r.what.c_str(), r.ms, n_rays / r.ms / 1e3, r.ms / best);
+    timings.push_back({"renderer, depth only (packets of " + std::to_string(renderer.packet_width()) + ")",
+                       median_ms([&] { renderer.render(rays, pose, c3reg::kRenderDepth, &result); }, repetitions),
+                       false});
+    timings.push_back({"bare rtcIntersect1, row order",
+                       median_ms([&] { sink = trace_single(scene, m); }, repetitions), true});
+    for (float depth_mm : {100.f, 50.f, 30.f})
+      timings.push_back({"bare rtcIntersect1, ended at depth " + std::to_string(static_cast<int>(depth_mm)) + " mm",
+                         median_ms([&] { sink = trace_single(scene, m, depth_mm); }, repetitions), false});
+    timings.push_back({"bare rtcIntersect8, row runs of 8",
+                       median_ms([&] { sink = trace_packets8(scene, m); }, repetitions), true});
+    timings.push_back({"bare rtcIntersect1M, one stream",
+                       median_ms([&] { sink = trace_stream(scene, m, &stream); }, repetitions), true});
+    double fastest_bare = 1e300;
+    for (const auto& t : timings)
+      if (t.full_bare_loop) fastest_bare = std::min(fastest_bare, t.ms);
+    for (const auto& t : timings)
+      std::printf("%-44s %10.3f %12.3f %15.2fx\n", t.what.c_str(), t.ms, n_rays / t.ms / 1e3, t.ms / fastest_bare);
     (void)sink;
     rtcReleaseScene(scene);
     rtcReleaseDevice(device);

@@ -11,7 +11,6 @@
 #include "c3reg/mesh.h"
 #include "c3reg/mesh_simplify.h"
 #include "c3reg/run_config.h"
-#include "c3reg/synth/centerline.h"
 #include "c3reg/synth/trajectory.h"
 #include "commands.h"
 #include "common_flags.h"
@@ -63,22 +62,19 @@ void add_bench_commands(CLI::App& app, Action* action) {
       auto t_build = Clock::now();
       renderer->set_mesh(mesh);
       double build_ms = std::chrono::duration<double, std::milli>(Clock::now() - t_build).count();
-      auto centerline = a->centerline.empty() ? c3reg::synth::estimate_centerline(mesh, 1.0)
-                                              : c3reg::synth::resample_polyline(c3reg::synth::read_centerline(a->centerline), 1.0);
-      auto radius = c3reg::synth::estimate_lumen_radius(mesh, centerline);
-      c3reg::synth::TrajectorySettings ts;
-      ts.start_offset_mm = 0.4 * c3reg::synth::polyline_length(centerline);
-      auto pose = c3reg::synth::make_trajectory(centerline, radius, c3reg::synth::TrajectoryType::Simple, {0.0}, ts)[0];
+      const Eigen::Isometry3d pose = c3reg::synth::pose_down_lumen(mesh, a->centerline);
       // A target from the true pose, a candidate slightly off: the timing is of the real work, not a shortcut.
       c3reg::RayTable rays = c3reg::make_ray_table(*camera, cv::Mat());
       c3reg::RenderResult target_render;
       renderer->render(rays, pose, c3reg::kRenderDepth, &target_render);
       const c3reg::EdgeSettings edges;  // the config's defaults (setting_binding.h)
+      const c3reg::ObjectiveLabels labels{"embree", a->loss, {}};
       const c3reg::RegistrationSettings bounds;
       c3reg::TransformParams half;
       half << Eigen::Vector3d::Constant(bounds.rotation_bound_rad), Eigen::Vector3d::Constant(bounds.translation_bound_mm);
       c3reg::EdgeObjective objective(*renderer, *loss, *camera, cv::Mat(), edges, {pose}, {target_render.depth_mm},
-                                     Eigen::Isometry3d::Identity(), half, 0);
+                                     Eigen::Isometry3d::Identity(), half, 0, c3reg::FeatureDomain::Depth,
+                                     c3reg::RotationPivot::KeyframeCameras, labels);
       Eigen::VectorXd x = Eigen::VectorXd::Constant(6, 0.05);
       std::vector<double> eval_ms, render_ms;
       c3reg::RenderResult r;
@@ -99,7 +95,8 @@ void add_bench_commands(CLI::App& app, Action* action) {
         simple_objective = std::make_unique<c3reg::EdgeObjective>(*simple_renderer, *loss, *camera, cv::Mat(), edges,
                                                                   std::vector<Eigen::Isometry3d>{pose},
                                                                   std::vector<cv::Mat>{target_render.depth_mm},
-                                                                  Eigen::Isometry3d::Identity(), half, 0);
+                                                                  Eigen::Isometry3d::Identity(), half, 0, c3reg::FeatureDomain::Depth,
+                                     c3reg::RotationPivot::KeyframeCameras, labels);
         simple_objective->evaluate({x});
         if (!a->json)
           std::printf("simplified: %zu triangles (%.4g of the mesh), bound %.4g mm (%g px at the nearest depth %.3g mm), "

@@ -187,4 +187,14 @@ std::vector<double> estimate_lumen_radius(const Mesh& mesh, const std::vector<Ve
   return radius;
 }
 
+Eigen::Isometry3d pose_down_lumen(const Mesh& mesh, const std::string& centerline_path, double fraction) {
+  const std::vector<Vec3> centerline = centerline_path.empty()
+                                           ? estimate_centerline(mesh, 1.0)
+                                           : resample_polyline(read_centerline(centerline_path), 1.0);
+  TrajectorySettings settings;
+  settings.start_offset_mm = fraction * polyline_length(centerline);
+  return make_trajectory(centerline, estimate_lumen_radius(mesh, centerline), TrajectoryType::Simple, {0.0},
+                         settings)[0];
+}
+
 }  // namespace c3reg::synth

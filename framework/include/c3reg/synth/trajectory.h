@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "c3reg/mesh.h"
@@ -48,5 +49,9 @@ std::vector<Eigen::Isometry3d> make_trajectory(const std::vector<Eigen::Vector3d
 // Per centreline point, the median distance to the mesh vertices for which it is the nearest centreline point
 // (points that no vertex claims take their neighbour's value).
 std::vector<double> estimate_lumen_radius(const Mesh& mesh, const std::vector<Eigen::Vector3d>& centerline);
+
+// The speed benchmarks' camera: a simple trajectory's pose `fraction` of the way along the lumen, looking down it.
+// centerline_path: a centreline file (read_centerline), or "" to estimate one from the mesh.
+Eigen::Isometry3d pose_down_lumen(const Mesh& mesh, const std::string& centerline_path, double fraction = 0.4);
 
 }  // namespace c3reg::synth
