@@ -222,3 +222,14 @@ TEST_CASE("every key of a config file, set to a value it refuses, is blamed on i
   }
   CHECK(checked > 100);
 }
+
+TEST_CASE("the run's threads reach the renderer as its own parameter, unless its section sets one") {
+  c3reg::Registry& registry = c3reg_test::test_registry();
+  c3reg::RunConfig run = c3reg::resolve_run_config(Config::from_string("threads: 1\n", "run.yaml"), registry);
+  CHECK(run.renderer.params.get_int("threads") == 1);
+  run = c3reg::resolve_run_config(Config::from_string("threads: 1\nrenderer: {plugin: embree, threads: 2}\n", "run.yaml"),
+                                  registry);
+  CHECK(run.renderer.params.get_int("threads") == 2);
+  run = c3reg::resolve_run_config(Config::from_string("loss: edge_product\n", "run.yaml"), registry);
+  CHECK(run.renderer.params.get_int("threads") == 0);  // every core, OpenMP's default
+}

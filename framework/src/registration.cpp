@@ -2,7 +2,6 @@
 // stage, and write the result folder (result.yaml, generations.csv, overlays/).
 #include "c3reg/registration.h"
 
-#include <omp.h>
 
 #include <chrono>
 #include <cmath>
@@ -94,9 +93,9 @@ void describe_registration(const RunConfig& run, const std::string& out_dir, std
 Eigen::Isometry3d run_registration(const RunConfig& run, const Registry& registry, const RegisterOptions& options,
                                    std::ostream& log) {
   const auto t_start = Clock::now();
-  // `threads: N` caps every parallel region of the run, the renderer's own over one image included (a sweep runs
-  // several registrations side by side, one or two threads each).
-  if (run.threads > 0) omp_set_num_threads(run.threads);
+  // `threads: N` caps the run's parallel regions: the objective's and the quality report's take it as an argument,
+  // the renderer's own over one image as its `threads` parameter (resolve_run_config passes it on), so that a sweep
+  // can run several registrations side by side, one or two threads each, without a process-wide setting.
   const SequenceSettings& seq = run.sequence;
   std::string out_dir = options.out_dir.empty() ? join_path(seq.dir, "registration") : options.out_dir;
   // Refuse an existing result, or one over the run's inputs, before any work, so a long run never ends in "cannot

@@ -339,9 +339,13 @@ RunConfig resolve_run_config(Config config, const Registry& registry) {
                        const std::string& fallback, ComponentChoice* choice) {
     choice->params = resolve_component(config, registry, kind, section_path, node, fallback, &choice->name);
     choice->info = registry.find(kind, choice->name);
-    // The run's seed reaches every component that declares one, unless its section sets its own.
+    // The run's seed, and its thread count, reach every component that declares one, unless its section sets its
+    // own: a component caps its own parallelism (the library sets nothing process-wide).
     bool own_seed = node.IsMap() && node["seed"];
     if (choice->params.has("seed") && !own_seed) choice->params.set("seed", std::to_string(run.seed));
+    bool own_threads = node.IsMap() && node["threads"];
+    if (choice->params.has("threads") && !own_threads && run.threads > 0)
+      choice->params.set("threads", std::to_string(run.threads));
   };
   component(ComponentKind::Camera, "camera", config.root()["camera"], "omni", &run.camera);
   {

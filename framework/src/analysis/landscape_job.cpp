@@ -3,7 +3,6 @@
 // landscape.yaml into a staged folder.
 #include "c3reg/analysis/landscape_job.h"
 
-#include <omp.h>
 #include <yaml-cpp/yaml.h>
 
 #include <chrono>
@@ -122,7 +121,6 @@ void run_landscape(const RunConfig& run_config, const Registry& registry, const 
                           &run.sequence.hand_eye, &run.sequence.pose_start_time_s);
   const auto t_start = std::chrono::steady_clock::now();
   check_landscape_options(run, options);
-  if (run.threads > 0) omp_set_num_threads(run.threads);
   // Every file is read, and the output folder refused if it exists, before the first render.
   std::string transform_key;
   const Eigen::Isometry3d T_center =

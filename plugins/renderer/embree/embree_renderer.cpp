@@ -249,10 +249,12 @@ void occlusion_tile(int packet_width, RTCScene scene, const RayTable& rays, cons
 // every core for each render; on a loaded machine its barrier waits for descheduled threads (a sweep's run, one
 // thread each and two side by side, took 120.5 s instead of 70.7 s).
 template <class Fn>
-void for_each_tile(int rows, int cols, Fn fn) {
+void for_each_tile(int rows, int cols, int threads, Fn fn) {
   const int tiles_x = (cols + kTileWidthPx - 1) / kTileWidthPx, tiles_y = (rows + kTileHeightPx - 1) / kTileHeightPx;
   const int tile_count = tiles_x * tiles_y;
-#pragma omp parallel if (omp_get_level() == 0)
+  // The team is the renderer's own (its `threads` parameter), not a process-wide omp_set_num_threads.
+  const int team = threads > 0 ? threads : omp_get_max_threads();
+#pragma omp parallel num_threads(team) if (omp_get_level() == 0)
   {
     // Embree asks for flush-to-zero: denormals in the traversal are slow. Restored so the caller's maths is
     // untouched.
@@ -281,8 +283,9 @@ T* output_buffer(bool wanted, int rows, int cols, int type, cv::Mat* mat) {
 
 }  // namespace
 
-EmbreeRenderer::EmbreeRenderer(EmbreeBuildQuality quality, bool robust, int packet_width)
-    : quality_(quality), robust_(robust), packet_width_(packet_width) {
+EmbreeRenderer::EmbreeRenderer(EmbreeBuildQuality quality, bool robust, int packet_width, int threads)
+    : quality_(quality), robust_(robust), packet_width_(packet_width), threads_(threads) {
+  if (threads < 0) fail("embree: threads " + std::to_string(threads) + " must be >= 0 (0 = every core)");
   if (packet_width != kEmbreeAutoPacketWidth && packet_width != 4 && packet_width != 8 && packet_width != 16) {
     fail("embree: packet width " + std::to_string(packet_width) + " is not one of 0 (auto), 4, 8, 16");
   }
@@ -395,7 +398,7 @@ void EmbreeRenderer::render(const RayTable& rays, const Eigen::Isometry3d& T_mod
 
   const int packet_width = packet_width_;
   RTCScene scene = scene_;
-  for_each_tile(rows, cols, [&](Tile tile) { trace_tile(packet_width, scene, rays, pose, out, tile); });
+  for_each_tile(rows, cols, threads_, [&](Tile tile) { trace_tile(packet_width, scene, rays, pose, out, tile); });
 }
 
 void EmbreeRenderer::render_occlusion(const RayTable& rays, const Eigen::Isometry3d& T_model_camera,
@@ -412,7 +415,8 @@ void EmbreeRenderer::render_occlusion(const RayTable& rays, const Eigen::Isometr
   const int packet_width = packet_width_;
   const float range = static_cast<float>(max_distance_mm);
   RTCScene scene = scene_;
-  for_each_tile(rows, cols, [&](Tile tile) { occlusion_tile(packet_width, scene, rays, pose, range, occ, tile); });
+  for_each_tile(rows, cols, threads_,
+                [&](Tile tile) { occlusion_tile(packet_width, scene, rays, pose, range, occ, tile); });
 }
 
 }  // namespace c3reg

@@ -23,8 +23,10 @@ class EmbreeRenderer final : public Renderer {
  public:
   // robust: RTC_SCENE_FLAG_ROBUST, watertight triangle tests. Without it about 8% of rays aimed at shared edges
   // slip through a closed mesh, and each such hole would be a false depth edge; it costs about 5% speed.
+  // threads: the team of one render outside a parallel region (0 = OpenMP's default, every core); inside one (a
+  // population or frames scored in parallel) a render runs on its calling thread alone.
   explicit EmbreeRenderer(EmbreeBuildQuality quality = EmbreeBuildQuality::High, bool robust = true,
-                          int packet_width = kEmbreeAutoPacketWidth);
+                          int packet_width = kEmbreeAutoPacketWidth, int threads = 0);
   ~EmbreeRenderer() override;
   EmbreeRenderer(const EmbreeRenderer&) = delete;
   EmbreeRenderer& operator=(const EmbreeRenderer&) = delete;
@@ -48,6 +50,7 @@ class EmbreeRenderer final : public Renderer {
   EmbreeBuildQuality quality_;
   bool robust_;
   int packet_width_;
+  int threads_;
   RTCDevice device_ = nullptr;
   RTCScene scene_ = nullptr;
   // float3 at a 16-byte stride: Embree reads every vertex (the last one too) with a 16-byte load.

@@ -28,12 +28,16 @@ void register_all(c3reg::Registry& r) {
                       "watertight triangle tests: no rays slipping through shared edges (about 5% slower)"),
       ParamSpec::Choice("packet_width", "auto", {"auto", "4", "8", "16"},
                         "rays per Embree packet; auto = widest the CPU traces natively"),
+      ParamSpec::Int("threads", 0, 0, 1024,
+                     "threads of one render outside a parallel region; 0 = every core. A run's top-level `threads` "
+                     "reaches it unless this section sets its own"),
   };
   info.create = [](const c3reg::Params& p) -> std::unique_ptr<c3reg::Component> {
     const std::string& width = p.get_string("packet_width");
     return std::make_unique<c3reg::EmbreeRenderer>(build_quality_from_name(p.get_string("build_quality")),
                                                    p.get_bool("robust"),
-                                                   width == "auto" ? c3reg::kEmbreeAutoPacketWidth : std::stoi(width));
+                                                   width == "auto" ? c3reg::kEmbreeAutoPacketWidth : std::stoi(width),
+                                                   static_cast<int>(p.get_int("threads")));
   };
   r.add(std::move(info));
 }
