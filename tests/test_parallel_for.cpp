@@ -18,15 +18,18 @@
 
 TEST_CASE("parallel_for rethrows the first exception after every thread has stopped, and skips the rest") {
   std::atomic<int> ran{0};
-  const auto run = [&] {
-    c3reg::parallel_for(100000, 2, [&](int i) {
+  const auto run = [&](int threads) {
+    c3reg::parallel_for(100000, threads, [&](int i) {
       ++ran;
       if (i == 10) throw std::runtime_error("item 10 failed");
     });
   };
-  CHECK_THROWS_WITH(run(), "item 10 failed");
-  CHECK(ran.load() >= 11);
-  CHECK(ran.load() < 1000);  // with two threads a handful more start at most; without the skip all 100000 would run
+  CHECK_THROWS_WITH(run(2), "item 10 failed");
+  // On one thread the items run in order, so exactly the eleven up to the failure run; without the skip all 100000
+  // would. (On two, how many the other thread starts before it sees the failure depends on the scheduler.)
+  ran = 0;
+  CHECK_THROWS_WITH(run(1), "item 10 failed");
+  CHECK(ran.load() == 11);
 }
 
 TEST_CASE("parallel_for nested in another parallel region runs every item and still carries an exception out") {
