@@ -75,6 +75,14 @@ RTCIntersectContext context(bool coherent) {
   return c;
 }
 
+// Active ray i of m as a ray with no hit yet, reaching tfar (in units of its unit direction: mm).
+void start_ray(const ModelRays& m, std::size_t i, float tfar, RTCRayHit* rh) {
+  rh->ray.org_x = m.ox[i], rh->ray.org_y = m.oy[i], rh->ray.org_z = m.oz[i];
+  rh->ray.dir_x = m.dx[i], rh->ray.dir_y = m.dy[i], rh->ray.dir_z = m.dz[i];
+  rh->ray.tnear = 1e-4f, rh->ray.tfar = tfar, rh->ray.time = 0, rh->ray.mask = ~0u, rh->ray.id = 0, rh->ray.flags = 0;
+  rh->hit.geomID = RTC_INVALID_GEOMETRY_ID;
+}
+
 // One ray at a time, in row order; tfar_z_mm > 0 ends each ray at that camera-frame depth (a ray at or past 90°
 // off axis, z <= 0, never reaches a positive depth and is traced in full).
 float trace_single(RTCScene scene, const ModelRays& m, float tfar_z_mm = 0) {
@@ -82,11 +90,7 @@ float trace_single(RTCScene scene, const ModelRays& m, float tfar_z_mm = 0) {
   float sum = 0;
   for (std::size_t i = 0; i < m.ox.size(); ++i) {
     RTCRayHit rh;
-    rh.ray.org_x = m.ox[i], rh.ray.org_y = m.oy[i], rh.ray.org_z = m.oz[i];
-    rh.ray.dir_x = m.dx[i], rh.ray.dir_y = m.dy[i], rh.ray.dir_z = m.dz[i];
-    rh.ray.tnear = 1e-4f, rh.ray.tfar = tfar_z_mm > 0 && m.z[i] > 0 ? tfar_z_mm / m.z[i] : 1e30f;
-    rh.ray.time = 0, rh.ray.mask = ~0u, rh.ray.id = 0, rh.ray.flags = 0;
-    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    start_ray(m, i, tfar_z_mm > 0 && m.z[i] > 0 ? tfar_z_mm / m.z[i] : 1e30f, &rh);
     rtcIntersect1(scene, &c, &rh);
     if (rh.hit.geomID != RTC_INVALID_GEOMETRY_ID) sum += rh.ray.tfar;
   }
@@ -98,13 +102,7 @@ float trace_stream(RTCScene scene, const ModelRays& m, std::vector<RTCRayHit>* b
   RTCIntersectContext c = context(true);
   const std::size_t n = m.ox.size();
   buffer->resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    RTCRayHit& rh = (*buffer)[i];
-    rh.ray.org_x = m.ox[i], rh.ray.org_y = m.oy[i], rh.ray.org_z = m.oz[i];
-    rh.ray.dir_x = m.dx[i], rh.ray.dir_y = m.dy[i], rh.ray.dir_z = m.dz[i];
-    rh.ray.tnear = 1e-4f, rh.ray.tfar = 1e30f, rh.ray.time = 0, rh.ray.mask = ~0u, rh.ray.id = 0, rh.ray.flags = 0;
-    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-  }
+  for (std::size_t i = 0; i < n; ++i) start_ray(m, i, 1e30f, &(*buffer)[i]);
   rtcIntersect1M(scene, &c, buffer->data(), static_cast<unsigned>(n), sizeof(RTCRayHit));
   float sum = 0;
   for (const auto& rh : *buffer)

@@ -2,7 +2,6 @@
 // stage, and write the result folder (result.yaml, generations.csv, overlays/).
 #include "c3reg/registration.h"
 
-
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -332,7 +331,7 @@ Eigen::Isometry3d run_registration(const RunConfig& run, const Registry& registr
     frame_scores = std::make_unique<FrameScores>(score_frames(
         *in.renderer, *in.loss, in.camera, in.mask, run.edges, in.domain, run.quality.frame_scale, frames, keyframes,
         frame_poses, [&](int f) { return frame_target_image(run, in, f); }, T_current, run.threads,
-        ObjectiveLabels{run.renderer.name, run.loss.name, {}}));
+        objective_labels(run)));
   }
   std::vector<StageOutcome> outcomes;
   for (std::size_t i = 0; i < stages.size(); ++i)

@@ -3,6 +3,7 @@
 #include "c3reg/registration_inputs.h"
 
 #include <chrono>
+#include <utility>
 #include <opencv2/imgproc.hpp>
 
 #include "c3reg/depth_estimator.h"
@@ -84,6 +85,10 @@ TransformParams stage_half_range(const RegistrationSettings& settings, std::size
   return half_range;
 }
 
+ObjectiveLabels objective_labels(const RunConfig& run, std::vector<int> frames) {
+  return ObjectiveLabels{run.renderer.name, run.loss.name, std::move(frames)};
+}
+
 std::unique_ptr<EdgeObjective> make_stage_objective(const RunConfig& run, const RegistrationInputs& inputs,
                                                     std::size_t stage, const Eigen::Isometry3d& T_center,
                                                     const TransformParams& half_range) {
@@ -104,7 +109,7 @@ std::unique_ptr<EdgeObjective> make_objective_at(const RunConfig& run, const Reg
   return std::make_unique<EdgeObjective>(*inputs.renderer, *inputs.loss, camera, mask_at_camera_size(inputs.mask, camera),
                                          run.edges, T_world_camera, images_s, T_center, half_range, run.threads,
                                          inputs.domain, rotation_pivot_from_name(run.registration.pivot),
-                                         ObjectiveLabels{run.renderer.name, run.loss.name, frames});
+                                         objective_labels(run, frames));
 }
 
 }  // namespace c3reg

@@ -58,6 +58,10 @@ std::shared_ptr<const CameraModel> stage_camera(const RunConfig& run, const Regi
 // The ± bounds of stage `stage` (0-based): the config's bounds, times stage_shrink once per earlier stage.
 TransformParams stage_half_range(const RegistrationSettings& settings, std::size_t stage);
 
+// What the run's objectives name in their errors: its renderer and loss plugins, and the video frame of each target
+// (empty: "keyframe k of K").
+ObjectiveLabels objective_labels(const RunConfig& run, std::vector<int> frames = {});
+
 // The objective of stage `stage` at its scale (camera, mask and target images resampled), its unit box spanning
 // ± half_range about T_center.
 std::unique_ptr<EdgeObjective> make_stage_objective(const RunConfig& run, const RegistrationInputs& inputs,
