@@ -41,6 +41,7 @@ find_package(tinyobjloader REQUIRED)
 find_package(meshoptimizer REQUIRED)  # per-stage simplified meshes (mesh_simplify.h)
 find_package(OpenEXR 3 REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)  # nerfstudio's transforms.json (c3reg export), read back by its test
 find_package(OpenMP REQUIRED)
 find_package(Threads REQUIRED)
 

@@ -2,7 +2,8 @@
 file(GLOB C3REG_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/src/synth/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/src/gt/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/src/sweep/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/src/recording/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/src/quality/*.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/src/analysis/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/src/report/*.cpp)
+     ${CMAKE_CURRENT_SOURCE_DIR}/src/analysis/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/src/report/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/src/export/*.cpp)
 
 add_custom_target(c3reg_version
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DVERSION=${PROJECT_VERSION}
@@ -19,7 +20,8 @@ target_include_directories(c3reg_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(c3reg_core PUBLIC Eigen3::Eigen ${OpenCV_LIBS} yaml-cpp OpenMP::OpenMP_CXX Threads::Threads
-                                 PRIVATE tinyobjloader::tinyobjloader meshoptimizer::meshoptimizer OpenEXR::OpenEXR Ceres::ceres ZLIB::ZLIB ${CMAKE_DL_LIBS})
+                                 PRIVATE tinyobjloader::tinyobjloader meshoptimizer::meshoptimizer OpenEXR::OpenEXR Ceres::ceres ZLIB::ZLIB
+                                         nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 # Ceres refines the hand-eye calibration. Debian's libceres.a is static: keep its symbols inside the core, as the
 # ceres plugin does, so neither binds to the other's copy.
 target_link_options(c3reg_core PRIVATE "LINKER:--exclude-libs,libceres.a")

@@ -13,6 +13,7 @@ packages=(
   libnlopt-dev         # the nlopt optimizer plugin (BOBYQA, Nelder-Mead, CRS, ...)
   libceres-dev         # the ceres optimizer plugin (L-BFGS/BFGS line search, the polish after CMA-ES)
   libcli11-dev         # command-line parsing
+  nlohmann-json3-dev   # JSON: nerfstudio's transforms.json (c3reg export nerfstudio)
   zlib1g-dev           # CRC-32 fingerprints of rendergt's inputs, so a resume refuses a changed mesh or pose log
   xvfb xauth           # a virtual X server, so the test suite can open c3reg align's window
   catch2               # the test suite

@@ -11,7 +11,7 @@ foreach(t ${plugin_targets})
   endif()
 endforeach()
 find_package(ZLIB REQUIRED)  # test_png_structure.cpp writes chunks with correct CRCs
-target_link_libraries(c3reg_tests PRIVATE c3reg_core ${algo_libs} Catch2::Catch2 ZLIB::ZLIB)
+target_link_libraries(c3reg_tests PRIVATE c3reg_core ${algo_libs} Catch2::Catch2 ZLIB::ZLIB nlohmann_json::nlohmann_json)
 # The CT colons (README's "The CT colon") ship in data/; -DC3REG_SHARED_DATA_DIR=... points the tests at another copy.
 # The tests that read them fail, naming this folder, when it is absent.
 set(C3REG_SHARED_DATA_DIR ${PROJECT_SOURCE_DIR}/data CACHE PATH "The data folder that holds gca-colon/")

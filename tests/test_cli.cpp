@@ -129,10 +129,12 @@ TEST_CASE("a shared flag has the same help text on every command that takes it")
   };
   for (const char* cmd : {"register", "rendergt", "sweep"}) CHECK(has("--dry-run", cmd));
   for (const char* cmd : {"evaluate", "sync", "bench keyframe"}) CHECK(has("--json", cmd));
-  for (const char* cmd : {"synth phantom", "synth sequence", "register", "rendergt", "landscape", "undistort"})
+  for (const char* cmd : {"synth phantom", "synth sequence", "register", "rendergt", "landscape", "undistort",
+                          "export colmap", "export nerfstudio"})
     CHECK(has("--overwrite", cmd));
   for (const char* cmd : {"synth phantom", "synth sequence", "register"}) CHECK(has("--seed", cmd));
-  for (const char* cmd : {"register", "rendergt", "landscape", "undistort"}) CHECK(has("--threads", cmd));
+  for (const char* cmd : {"register", "rendergt", "landscape", "undistort", "export colmap", "export nerfstudio"})
+    CHECK(has("--threads", cmd));
   for (const char* cmd : {"register", "rendergt", "sync", "plugins", "sweep", "bench keyframe"})
     CHECK(has("--plugin-path", cmd));
 }

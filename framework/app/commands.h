@@ -31,6 +31,7 @@ void add_undistort_command(CLI::App& app, Action* action);   // `c3reg undistort
 void add_align_command(CLI::App& app, Action* action);       // `c3reg align`: manual initial transform
 void add_import_command(CLI::App& app, Action* action);      // `c3reg import c3vd`: config.ini -> YAML
 void add_report_command(CLI::App& app, Action* action);      // `c3reg report`: one HTML page about a folder
+void add_export_commands(CLI::App& app, Action* action);     // `c3reg export colmap|nerfstudio`
 
 // Loads the plugins of the default folders, `extra` and $C3REG_PLUGIN_PATH into a process-wide registry.
 c3reg::Registry& loaded_registry(const std::vector<std::string>& extra);

@@ -1,6 +1,9 @@
 // The shared flags' definitions (see common_flags.h).
 #include "common_flags.h"
 
+#include <cstdio>
+
+#include "c3reg/error.h"
 #include "c3reg/run_config.h"
 
 namespace c3reg_app {
@@ -58,6 +61,22 @@ void add_config_flags(CLI::App* cmd, ConfigFlags* flags, const std::string& set_
   if (with_seed) add_seed_flag(cmd, &flags->seed);
   if (with_threads) add_threads_flag(cmd, &flags->threads);
   add_plugin_path_flag(cmd, &flags->plugin_paths);
+}
+
+void add_pinhole_flags(CLI::App* cmd, double* fov_deg, std::string* size) {
+  cmd->add_option("--fov", *fov_deg, "Horizontal field of view of the pinhole camera (deg, full width)")->required();
+  cmd->add_option("--size", *size, "Pinhole image size WIDTHxHEIGHT (px), e.g. 640x512")->required();
+}
+
+void parse_pinhole_flags(double fov_deg, const std::string& size, int* width_px, int* height_px) {
+  if (!(fov_deg > 0 && fov_deg < 180))
+    c3reg::fail("--fov " + c3reg::number_text(fov_deg) + ": the horizontal field of view must be in (0, 180) degrees");
+  int w = 0, h = 0;
+  char end = 0;
+  if (std::sscanf(size.c_str(), "%dx%d%c", &w, &h, &end) != 2 || w < 1 || h < 1 || w > 65536 || h > 65536)
+    c3reg::fail("--size '" + size + "': expected WIDTHxHEIGHT in pixels, e.g. 640x512");
+  *width_px = w;
+  *height_px = h;
 }
 
 }  // namespace c3reg_app

@@ -34,6 +34,12 @@ struct ConfigFlags {
 void add_config_flags(CLI::App* cmd, ConfigFlags* flags, const std::string& set_example, bool with_seed,
                       bool with_threads);
 
+// --fov DEG and --size WIDTHxHEIGHT, both required: the pinhole camera of undistort and export.
+void add_pinhole_flags(CLI::App* cmd, double* fov_deg, std::string* size);
+// Error on a field of view outside (0, 180) degrees or a size that is not WIDTHxHEIGHT (each 1-65536 px), quoting
+// the flag; the size into width_px and height_px.
+void parse_pinhole_flags(double fov_deg, const std::string& size, int* width_px, int* height_px);
+
 // The config's plugin_paths, then --plugin-path's folders.
 std::vector<std::string> plugin_folders(const c3reg::Config& config, const ConfigFlags& flags);
 

@@ -48,6 +48,7 @@ int main(int argc, char** argv) {
   c3reg_app::add_calibrate_commands(app, &action);
   c3reg_app::add_mask_command(app, &action);
   c3reg_app::add_undistort_command(app, &action);
+  c3reg_app::add_export_commands(app, &action);
   c3reg_app::add_align_command(app, &action);
   c3reg_app::add_report_command(app, &action);
   c3reg_app::add_plugins_command(app, &action);
