@@ -53,7 +53,7 @@ quality:                       # the quality report in result.yaml (README: "The
   uncertainty: true            # per-parameter sigma at the result
   uncertainty_tiles: 4         # jackknife blocks: 4 x 4 tiles per keyframe
   uncertainty_step: 0.5        # curvature step, as a fraction of the last stage's bounds
-  edge_error_px: 0.5           # the resolution term: a systematic edge error of this many finest-stage pixels
+  edge_error_px: 0.2           # the resolution term: a systematic edge error of this many finest-stage pixels
   frame_scores: true           # the loss of every frame at the result (frame_scores.csv, .png)
   frame_scale: 0.25
   frame_stride: 1

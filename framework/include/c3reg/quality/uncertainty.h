@@ -35,7 +35,7 @@ struct UncertaintySettings {
   int tiles = 4;                             // per side of each keyframe image: tiles² blocks per keyframe
   // The resolution term: the registration is taken to misplace the rendered edges by this many pixels of its
   // finest stage, all in the same way (a systematic error, which no spread within the data can show).
-  double edge_error_px = 0.5;
+  double edge_error_px = 0.2;
   TransformParams step = TransformParams::Constant(0.01);  // central-difference step per parameter (rad, mm)
   int threads = 1;
 };
