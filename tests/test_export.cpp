@@ -18,6 +18,7 @@
 #include "c3reg/export/camera_conventions.h"
 #include "c3reg/export/training_export.h"
 #include "c3reg/gt/pose_file.h"
+#include "c3reg/gt/rendergt.h"
 #include "c3reg/mesh.h"
 #include "c3reg/transform.h"
 #include "test_fixture_sequence.h"
@@ -131,7 +132,9 @@ TEST_CASE("c3reg export colmap: poses, camera, depth and points read back as COL
   CHECK(model == "PINHOLE");
   CHECK((K.w == 201 && K.h == 161));
   CHECK(K.fx == Approx(100.5 / std::tan(55 * M_PI / 180)).epsilon(1e-12));
+  CHECK(K.fy == K.fx);
   CHECK(K.cx == 100.5);  // the middle of a 201-px row in COLMAP's convention
+  CHECK(K.cy == 80.5);
 
   // images.txt turned back into camera-to-world equals rendergt's pose.txt.
   const std::vector<Eigen::Isometry3d> poses = c3reg::gt::read_c3vd_pose_file(gt + "/pose.txt");
@@ -159,6 +162,16 @@ TEST_CASE("c3reg export colmap: poses, camera, depth and points read back as COL
   std::vector<cv::Mat> depth;
   for (std::size_t i = 0; i < poses.size(); ++i)
     depth.push_back(c3reg::read_depth_frame(out + "/depth/" + c3reg::export_frame_name(static_cast<int>(i)), 201, 161));
+  // C3VD's clipped code (100 mm or further) is no surface in the export, not a wall at 100 mm.
+  int clipped_in_render = 0, clipped_in_export = 0;
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    const cv::Mat rendered = cv::imread(gt + "/" + c3reg::gt::frame_file_name(static_cast<int>(i), "depth.tiff"), cv::IMREAD_UNCHANGED);
+    const cv::Mat exported = cv::imread(out + "/depth/" + c3reg::export_frame_name(static_cast<int>(i)), cv::IMREAD_UNCHANGED);
+    clipped_in_render += cv::countNonZero(rendered == 65535);
+    clipped_in_export += cv::countNonZero(exported == 65535);
+  }
+  REQUIRE(clipped_in_render > 0);  // the phantom's far lumen, beyond 100 mm
+  CHECK(clipped_in_export == 0);
   const cv::Mat mask = cv::imread(out + "/masks/0000.png.png", cv::IMREAD_UNCHANGED);
   REQUIRE(mask.size() == cv::Size(201, 161));
 
@@ -216,6 +229,7 @@ TEST_CASE("c3reg export colmap: poses, camera, depth and points read back as COL
   const std::vector<double> off_x = residuals(Eigen::Vector2d(0.5, 0), &ignored);
   const std::vector<double> off_y = residuals(Eigen::Vector2d(0, 0.5), &ignored);
   REQUIRE(on.size() > 500);
+  REQUIRE((off_x.size() > 500 && off_y.size() > 500));
   const double median = on[on.size() / 2], median_x = off_x[off_x.size() / 2], median_y = off_y[off_y.size() / 2];
   INFO(on.size() << " vertices on the exported depth (median relative residual " << median << "; half a pixel off: "
                  << median_x << " in x, " << median_y << " in y), " << in_front << " in front of it");
@@ -337,6 +351,24 @@ TEST_CASE("c3reg export: bad input is refused, naming what is wrong, and nothing
   r = c3reg_test::run_c3reg("export colmap " + partial + " --fov 100 --size 64x48 --out " + out);
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.output, Contains(partial + "/0001_depth.tiff: no such file"));
+  CHECK_FALSE(fs::exists(out));
+
+  // A depth frame of the wrong size, found while the frames are written: the staged folder goes with the error.
+  const std::string wrong = dir / "wrong";
+  fs::copy(gt, wrong);
+  cv::imwrite(wrong + "/0002_depth.tiff", cv::Mat(10, 12, CV_16U, cv::Scalar(100)));
+  r = c3reg_test::run_c3reg("export nerfstudio " + wrong + " --fov 100 --size 64x48 --out " + out);
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.output, Contains(wrong + "/0002_depth.tiff"));
+  for (const auto& entry : fs::directory_iterator(dir.path())) {
+    INFO(entry.path());
+    CHECK((entry.path() == fs::path(partial) || entry.path() == fs::path(wrong)));
+  }
+  // A config whose camera is not the one the ground truth was rendered with.
+  r = c3reg_test::run_c3reg("export colmap " + gt + " --fov 100 --size 64x48 --out " + out + " --set camera.a0=200");
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.output, Contains(gt + "/rendergt.yaml: the ground truth was rendered with camera.a0 = ") &&
+                           Contains("--config"));
   CHECK_FALSE(fs::exists(out));
 
   // An existing folder is kept without --overwrite.

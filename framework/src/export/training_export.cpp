@@ -14,6 +14,7 @@
 #include "c3reg/c3vd_codec.h"
 #include "c3reg/config.h"
 #include "c3reg/error.h"
+#include "c3reg/file_hash.h"
 #include "c3reg/frame_source.h"
 #include "c3reg/gt/pose_file.h"
 #include "c3reg/gt/rendergt.h"
@@ -57,6 +58,30 @@ void check_rendergt_folder(const std::string& gt_dir) {
     fail(record + ": status is '" + status + "', expected 'complete': finish the render (run rendergt again) first");
 }
 
+// The frames must be resampled with the camera and mask the depth was rendered with: a config that says otherwise
+// (another sequence, a --set of the camera) would pair each frame's depth with a wrongly resampled image.
+void check_same_camera_and_mask(const std::string& gt_dir, const RunConfig& run) {
+  const std::string record_path = join_path(gt_dir, "rendergt.yaml");
+  const YAML::Node settings = YAML::LoadFile(record_path)["settings"];
+  const YAML::Node rendered = settings ? settings["camera"] : YAML::Node();
+  const YAML::Node camera = resolved_config_yaml(run)["camera"];
+  if (!rendered || !rendered.IsMap()) fail(record_path + ": no settings.camera (expected what c3reg rendergt writes)");
+  auto shown = [](const YAML::Node& n) { return n.IsScalar() ? n.Scalar() : yaml_text(n); };
+  for (const auto& kv : rendered) {
+    const std::string key = kv.first.as<std::string>();
+    if (!camera[key] || yaml_text(camera[key]) != yaml_text(kv.second))
+      fail(record_path + ": the ground truth was rendered with camera." + key + " = " + shown(kv.second) + ", but " +
+           run.config.path() + " gives " + (camera[key] ? shown(camera[key]) : std::string("none")) +
+           ": pass the config it was rendered from (--config)");
+  }
+  const YAML::Node mask = settings["inputs"] ? settings["inputs"]["mask"] : YAML::Node();
+  const std::string now = run.sequence.mask_path.empty() ? "" : file_content_hash(run.sequence.mask_path);
+  if ((mask ? mask.as<std::string>("") : std::string()) != now)
+    fail(record_path + ": the ground truth was rendered with another scope mask than " + run.config.path() +
+         " gives (" + (run.sequence.mask_path.empty() ? std::string("none") : run.sequence.mask_path) +
+         "): pass the config it was rendered from (--config)");
+}
+
 // Points on a grid of `stride` pixels, shifted from frame to frame so that the frames do not all sample the same
 // rays; only where the pinhole pixel is valid and the depth holds a surface short of C3VD's full scale (a clipped
 // depth is not a surface point).
@@ -96,6 +121,7 @@ TrainingExportReport run_training_export(const RunConfig& run, const Registry& r
   const int n = static_cast<int>(T_world_camera.size());
 
   const SequenceSettings& seq = run.sequence;
+  check_same_camera_and_mask(options.gt_dir, run);
   std::shared_ptr<const CameraModel> omni = registry.create<CameraModel>(run.camera.name, run.camera.params);
   const int W = omni->width_px(), H = omni->height_px();
   const cv::Mat source_mask = load_sequence_mask(seq, W, H);
@@ -140,7 +166,12 @@ TrainingExportReport run_training_export(const RunConfig& run, const Registry& r
     e.name = export_frame_name(f);
     e.T_world_camera = T_world_camera[static_cast<std::size_t>(f)];
     const cv::Mat bgr = map.linear(frames->read(f));
-    const cv::Mat depth = map.depth(read_depth_frame(depth_path(f), W, H));
+    // C3VD's code 65535 means "100 mm or further", not a wall at 100 mm: a training tool that read it as depth would
+    // learn one (nerfstudio's depth losses skip only 0). It becomes "no surface" before resampling, so that no
+    // pinhole pixel blends it in.
+    cv::Mat omni_depth = read_depth_frame(depth_path(f), W, H);
+    omni_depth.setTo(0, omni_depth >= kC3vdDepthFullScaleMm);
+    const cv::Mat depth = map.depth(omni_depth);
     write_image(join_path(images_dir, e.name), bgr);
     write_image(join_path(depth_dir, e.name), encode_depth_u16(depth));
     // COLMAP's --ImageReader.mask_path names a mask after its image: 0000.png -> 0000.png.png.
