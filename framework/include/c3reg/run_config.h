@@ -71,7 +71,7 @@ struct QualitySettings {
   bool uncertainty = true;
   int uncertainty_tiles = 4;      // jackknife blocks per keyframe: tiles × tiles
   double uncertainty_step = 0.5;  // curvature step, fraction of the last stage's bounds
-  double edge_error_px = 0.2;     // the resolution term's systematic edge error (docs/results.md, "Calibrating")
+  double edge_error_px = 0.2;     // the resolution term's systematic edge error (docs/results.md, "Calibrating the uncertainty")
   bool frame_scores = true;
   double frame_scale = 0.25;
   int frame_stride = 1;
