@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "c3reg/atomic_file.h"
+#include "c3reg/config.h"
 #include "c3reg/error.h"
 #include "c3reg/export/training_export.h"
 #include "c3reg/recording/sequence_config.h"
@@ -18,13 +19,7 @@ namespace {
 std::string rendered_config(const std::string& gt_dir, const std::string& given) {
   if (!given.empty()) return given;
   const std::string record = c3reg::join_path(gt_dir, "rendergt.yaml");
-  if (!c3reg::path_exists(record)) c3reg::fail(record + ": no such file (expected a `c3reg rendergt` output folder)");
-  YAML::Node node;
-  try {
-    node = YAML::LoadFile(record);
-  } catch (const YAML::Exception& e) {
-    c3reg::fail_at(record, e.mark.line + 1, "not valid YAML: " + e.msg);
-  }
+  const YAML::Node node = c3reg::load_yaml_file(record, "file (expected a `c3reg rendergt` output folder)");
   const std::string path = node.IsMap() && node["config_file"] ? node["config_file"].as<std::string>("") : "";
   if (path.empty()) c3reg::fail(record + ": no config_file; pass the sequence's config with --config");
   if (!c3reg::path_exists(path))

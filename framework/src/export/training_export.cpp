@@ -42,27 +42,21 @@ std::string export_frame_name(int frame) {
 
 namespace {
 
-// The rendergt folder's record: refused when it is not one, or when its render did not finish.
-void check_rendergt_folder(const std::string& gt_dir) {
+// The rendergt folder's record, read once: refused when it is not one, or when its render did not finish.
+YAML::Node load_complete_rendergt_record(const std::string& gt_dir, std::string* record_path) {
   if (!std::filesystem::is_directory(gt_dir)) fail(gt_dir + ": no such folder (expected a `c3reg rendergt` output)");
-  const std::string record = join_path(gt_dir, "rendergt.yaml");
-  if (!path_exists(record)) fail(record + ": no such file (expected a `c3reg rendergt` output folder)");
-  YAML::Node node;
-  try {
-    node = YAML::LoadFile(record);
-  } catch (const YAML::Exception& e) {
-    fail_at(record, e.mark.line + 1, "not valid YAML: " + e.msg);
-  }
+  *record_path = join_path(gt_dir, "rendergt.yaml");
+  const YAML::Node node = load_yaml_file(*record_path, "file (expected a `c3reg rendergt` output folder)");
   const std::string status = node.IsMap() && node["status"] ? node["status"].as<std::string>("") : "";
   if (status != "complete")
-    fail(record + ": status is '" + status + "', expected 'complete': finish the render (run rendergt again) first");
+    fail(*record_path + ": status is '" + status + "', expected 'complete': finish the render (run rendergt again) first");
+  return node;
 }
 
 // The frames must be resampled with the camera and mask the depth was rendered with: a config that says otherwise
 // (another sequence, a --set of the camera) would pair each frame's depth with a wrongly resampled image.
-void check_same_camera_and_mask(const std::string& gt_dir, const RunConfig& run) {
-  const std::string record_path = join_path(gt_dir, "rendergt.yaml");
-  const YAML::Node settings = YAML::LoadFile(record_path)["settings"];
+void check_same_camera_and_mask(const YAML::Node& record, const std::string& record_path, const RunConfig& run) {
+  const YAML::Node settings = record["settings"];
   const YAML::Node rendered = settings ? settings["camera"] : YAML::Node();
   const YAML::Node camera = resolved_config_yaml(run)["camera"];
   if (!rendered || !rendered.IsMap()) fail(record_path + ": no settings.camera (expected what c3reg rendergt writes)");
@@ -115,13 +109,14 @@ TrainingExportReport run_training_export(const RunConfig& run, const Registry& r
   const PinholeIntrinsics pinhole = PinholeIntrinsics::from_horizontal_fov(options.fov_deg, options.width_px, options.height_px);
   if (options.out_dir.empty()) fail("export: no output folder given");
   if (options.max_points < 0) fail("--points " + std::to_string(options.max_points) + ": expected 0 or more");
-  check_rendergt_folder(options.gt_dir);
+  std::string record_path;
+  const YAML::Node rendergt_record = load_complete_rendergt_record(options.gt_dir, &record_path);
   const std::string pose_path = join_path(options.gt_dir, "pose.txt");
   const std::vector<Eigen::Isometry3d> T_world_camera = gt::read_c3vd_pose_file(pose_path);
   const int n = static_cast<int>(T_world_camera.size());
 
   const SequenceSettings& seq = run.sequence;
-  check_same_camera_and_mask(options.gt_dir, run);
+  check_same_camera_and_mask(rendergt_record, record_path, run);
   std::shared_ptr<const CameraModel> omni = registry.create<CameraModel>(run.camera.name, run.camera.params);
   const int W = omni->width_px(), H = omni->height_px();
   const cv::Mat source_mask = load_sequence_mask(seq, W, H);
