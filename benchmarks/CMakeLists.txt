@@ -11,5 +11,8 @@ foreach(src ${C3REG_BENCH_SOURCES})
     # The renderer and camera algorithms themselves, beside bare Embree calls on the same rays.
     target_link_libraries(${name} PRIVATE c3reg_embree_algo c3reg_omni_algo embree)
   endif()
+  if(name STREQUAL "bench_renderers")
+    target_link_libraries(${name} PRIVATE c3reg_embree_algo c3reg_raster_algo c3reg_omni_algo)
+  endif()
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 endforeach()

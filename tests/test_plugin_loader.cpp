@@ -36,7 +36,7 @@ namespace {
 // a new one not listed here, fails the tests below.
 const std::map<std::string, std::set<std::string>> kBundledComponents = {
     {"camera", {"omni", "pinhole"}},
-    {"renderer", {"embree"}},
+    {"renderer", {"embree", "raster"}},
     {"depth_estimator", {"files"}},
     {"loss", {"depth_gc", "depth_l1", "depth_l2", "depth_ncc", "edge_dice", "edge_l1", "edge_l2", "edge_ncc", "edge_product"}},
     {"optimizer", {"ceres", "cmaes", "nlopt"}},
@@ -77,7 +77,7 @@ TEST_CASE("c3reg plugins lists every bundled component: one library per plugins/
           CHECK(libraries.count(library) == 1);
         }
   CHECK(folders == static_cast<int>(libraries.size()));
-  CHECK(folders == 11);  // the bundled plugin folders: a new one needs its components listed above
+  CHECK(folders == 12);  // the bundled plugin folders: a new one needs its components listed above
 }
 
 TEST_CASE("every registered component conforms: documented, defaults valid, can be made, passes its kind's checks") {
