@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_common.h"
 #include "c3reg/camera_model.h"
 #include "c3reg/machine.h"
 #include "c3reg/mesh.h"
@@ -27,24 +28,8 @@
 #include "c3reg/error.h"
 #include "c3reg/synth/trajectory.h"
 #include "embree_renderer.h"
-#include "olympus_cf_hq190l.h"
-#include "omni_camera.h"
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double median_ms(const std::function<void()>& run, int repetitions) {
-  std::vector<double> ms;
-  run();  // warm-up: caches, first-touch of the buffers
-  for (int r = 0; r < repetitions; ++r) {
-    const auto t0 = Clock::now();
-    run();
-    ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
-  }
-  std::nth_element(ms.begin(), ms.begin() + ms.size() / 2, ms.end());
-  return ms[ms.size() / 2];
-}
 
 // The active rays of the table, moved into the model frame once: the bare loops time Embree and nothing else.
 struct ModelRays {
@@ -177,12 +162,7 @@ int main(int argc, char** argv) {
     _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
     _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
 
-    namespace oly = c3reg::olympus_cf_hq190l;
-    auto full = std::make_shared<c3reg::OmniCamera>(oly::kWidthPx, oly::kHeightPx, oly::kCxPx, oly::kCyPx, oly::kA0,
-                                                    oly::kA2, oly::kA3, oly::kA4, oly::kC, oly::kD, oly::kE,
-                                                    c3reg::StretchConvention::Paper);
-    std::shared_ptr<const c3reg::CameraModel> camera = full;
-    if (scale != 1) camera = std::make_shared<c3reg::ScaledCamera>(full, scale);
+    const std::shared_ptr<const c3reg::CameraModel> camera = c3reg::bench::olympus_camera(scale);
     const c3reg::Mesh mesh = c3reg::load_obj(mesh_path);
     const Eigen::Isometry3d pose = c3reg::synth::pose_down_lumen(mesh, argc > 4 ? argv[4] : "");
     const c3reg::RayTable rays = c3reg::make_ray_table(*camera, cv::Mat());
@@ -212,17 +192,17 @@ int main(int argc, char** argv) {
     volatile float sink = 0;
     std::vector<RTCRayHit> stream;
     timings.push_back({"renderer, depth only (packets of " + std::to_string(renderer.packet_width()) + ")",
-                       median_ms([&] { renderer.render(rays, pose, c3reg::kRenderDepth, &result); }, repetitions),
+                       c3reg::bench::median_ms([&] { renderer.render(rays, pose, c3reg::kRenderDepth, &result); }, repetitions),
                        false});
     timings.push_back({"bare rtcIntersect1, row order",
-                       median_ms([&] { sink = trace_single(scene, m); }, repetitions), true});
+                       c3reg::bench::median_ms([&] { sink = trace_single(scene, m); }, repetitions), true});
     for (float depth_mm : {100.f, 50.f, 30.f})
       timings.push_back({"bare rtcIntersect1, ended at depth " + std::to_string(static_cast<int>(depth_mm)) + " mm",
-                         median_ms([&] { sink = trace_single(scene, m, depth_mm); }, repetitions), false});
+                         c3reg::bench::median_ms([&] { sink = trace_single(scene, m, depth_mm); }, repetitions), false});
     timings.push_back({"bare rtcIntersect8, row runs of 8",
-                       median_ms([&] { sink = trace_packets8(scene, m); }, repetitions), true});
+                       c3reg::bench::median_ms([&] { sink = trace_packets8(scene, m); }, repetitions), true});
     timings.push_back({"bare rtcIntersect1M, one stream",
-                       median_ms([&] { sink = trace_stream(scene, m, &stream); }, repetitions), true});
+                       c3reg::bench::median_ms([&] { sink = trace_stream(scene, m, &stream); }, repetitions), true});
     double fastest_bare = 1e300;
     for (const auto& t : timings)
       if (t.full_bare_loop) fastest_bare = std::min(fastest_bare, t.ms);

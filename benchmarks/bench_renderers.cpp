@@ -8,14 +8,13 @@
 #include <omp.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "bench_common.h"
 #include "c3reg/camera_model.h"
 #include "c3reg/error.h"
 #include "c3reg/machine.h"
@@ -23,27 +22,7 @@
 #include "c3reg/ray_table.h"
 #include "c3reg/synth/trajectory.h"
 #include "embree_renderer.h"
-#include "olympus_cf_hq190l.h"
-#include "omni_camera.h"
 #include "raster_renderer.h"
-
-namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double median_ms(const std::function<void()>& run, int repetitions) {
-  std::vector<double> ms;
-  run();  // warm-up: the raster renderer bins the ray table on its first render
-  for (int r = 0; r < repetitions; ++r) {
-    const auto t0 = Clock::now();
-    run();
-    ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
-  }
-  std::nth_element(ms.begin(), ms.begin() + ms.size() / 2, ms.end());
-  return ms[ms.size() / 2];
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   if (argc < 2) {
@@ -57,12 +36,7 @@ int main(int argc, char** argv) {
     const std::string centerline = argc > 4 ? argv[4] : "";
     if (!(scale > 0 && scale <= 1) || repetitions < 1) c3reg::fail("SCALE must be in (0, 1] and REPETITIONS >= 1");
     omp_set_num_threads(1);
-    namespace oly = c3reg::olympus_cf_hq190l;
-    auto full = std::make_shared<c3reg::OmniCamera>(oly::kWidthPx, oly::kHeightPx, oly::kCxPx, oly::kCyPx, oly::kA0,
-                                                    oly::kA2, oly::kA3, oly::kA4, oly::kC, oly::kD, oly::kE,
-                                                    c3reg::StretchConvention::Paper);
-    std::shared_ptr<const c3reg::CameraModel> camera = full;
-    if (scale != 1) camera = std::make_shared<c3reg::ScaledCamera>(full, scale);
+    const std::shared_ptr<const c3reg::CameraModel> camera = c3reg::bench::olympus_camera(scale);
     const c3reg::Mesh mesh = c3reg::load_obj(mesh_path);
     const c3reg::RayTable rays = c3reg::make_ray_table(*camera, cv::Mat());
     c3reg::EmbreeRenderer embree(c3reg::EmbreeBuildQuality::High, true, c3reg::kEmbreeAutoPacketWidth, 1);
@@ -93,8 +67,8 @@ int main(int argc, char** argv) {
       const Eigen::Isometry3d pose = c3reg::synth::pose_down_lumen(mesh, centerline, fraction);
       c3reg::RenderResult a, b;
       const unsigned outputs = c3reg::kRenderDepth | c3reg::kRenderPrimitive;
-      const double embree_ms = median_ms([&] { embree.render(rays, pose, outputs, &a); }, repetitions);
-      const double raster_ms = median_ms([&] { raster.render(rays, pose, outputs, &b); }, repetitions);
+      const double embree_ms = c3reg::bench::median_ms([&] { embree.render(rays, pose, outputs, &a); }, repetitions);
+      const double raster_ms = c3reg::bench::median_ms([&] { raster.render(rays, pose, outputs, &b); }, repetitions);
       // Agreement: hit against miss is a disagreement; a hit on another triangle counts only where the depths differ
       // by more than 1 µm (a ray through a shared edge may take either triangle).
       long hits = 0, hit_mismatch = 0, other_triangle = 0;
