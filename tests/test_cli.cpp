@@ -352,3 +352,20 @@ TEST_CASE("an interrupted registration leaves no partial result folder") {
          (WIFSIGNALED(status) && WTERMSIG(status) == SIGTERM)));
   for (const auto& e : fs::directory_iterator(out.path())) FAIL("left behind: " << e.path());
 }
+
+TEST_CASE("bench keyframe times the renderer it is given, and refuses one that is not loaded") {
+  c3reg_test::TempDir dir("bench-kf");
+  const std::string mesh = dir / "p.obj";
+  REQUIRE(c3reg_test::run_c3reg("synth phantom --out " + mesh + " --length 40 --seed 1").exit_code == 0);
+  for (const char* renderer : {"embree", "raster"}) {
+    INFO(renderer);
+    auto r = c3reg_test::run_c3reg("bench keyframe --mesh " + mesh + " --scale 0.05 --repetitions 2 --json --renderer " +
+                                   renderer);
+    CHECK(r.exit_code == 0);
+    CHECK_THAT(r.output, Contains("\"renderer\": \"" + std::string(renderer) + "\"") && Contains("\"keyframe_eval_ms\""));
+  }
+  // The name reaches the plugin registry: a bench that ignored it would time Embree and exit 0.
+  auto r = c3reg_test::run_c3reg("bench keyframe --mesh " + mesh + " --scale 0.05 --repetitions 2 --renderer nosuch");
+  CHECK(r.exit_code != 0);
+  CHECK_THAT(r.output, Contains("nosuch"));
+}

@@ -31,7 +31,7 @@ void add_bench_commands(CLI::App& app, Action* action) {
   add_bench_compare_command(*bench, action);
   auto* kf = bench->add_subcommand("keyframe", "Time one keyframe evaluation: render + edges + loss");
   struct Args {
-    std::string mesh, centerline, loss = "edge_product";
+    std::string mesh, centerline, loss = "edge_product", renderer = "embree";
     double scale = 1, simplify_px = 0;
     int repetitions = 20;
     bool json = false;
@@ -42,6 +42,7 @@ void add_bench_commands(CLI::App& app, Action* action) {
   kf->add_option("--centerline", a->centerline, "Lumen centreline (default: estimated from the mesh)");
   kf->add_option("--scale", a->scale, "Image scale (1 = 1350x1080)")->capture_default_str()->check(CLI::Range(0.01, 1.0));
   kf->add_option("--loss", a->loss, "Loss component")->capture_default_str();
+  kf->add_option("--renderer", a->renderer, "Renderer component")->capture_default_str();
   kf->add_option("--repetitions", a->repetitions, "Timed repetitions")->capture_default_str()->check(CLI::Range(1, 100000));
   add_plugin_path_flag(kf, &a->plugin_paths);
   add_json_flag(kf, &a->json);
@@ -56,7 +57,11 @@ void add_bench_commands(CLI::App& app, Action* action) {
       std::shared_ptr<const c3reg::CameraModel> full(
           registry.create<c3reg::CameraModel>("omni", c3reg::default_params(registry.require(c3reg::ComponentKind::Camera, "omni"))));
       auto camera = a->scale == 1 ? full : std::make_shared<c3reg::ScaledCamera>(full, a->scale);
-      auto renderer = registry.create<c3reg::Renderer>("embree", c3reg::default_params(registry.require(c3reg::ComponentKind::Renderer, "embree")));
+      auto make_renderer = [&]() {
+        return registry.create<c3reg::Renderer>(
+            a->renderer, c3reg::default_params(registry.require(c3reg::ComponentKind::Renderer, a->renderer)));
+      };
+      auto renderer = make_renderer();
       auto loss = registry.create<c3reg::Loss>(a->loss, c3reg::default_params(registry.require(c3reg::ComponentKind::Loss, a->loss)));
       c3reg::Mesh mesh = c3reg::load_obj(a->mesh);
       auto t_build = Clock::now();
@@ -68,7 +73,7 @@ void add_bench_commands(CLI::App& app, Action* action) {
       c3reg::RenderResult target_render;
       renderer->render(rays, pose, c3reg::kRenderDepth, &target_render);
       const c3reg::EdgeSettings edges;  // the config's defaults (setting_binding.h)
-      const c3reg::ObjectiveLabels labels{"embree", a->loss, {}};
+      const c3reg::ObjectiveLabels labels{a->renderer, a->loss, {}};
       const c3reg::RegistrationSettings bounds;
       c3reg::TransformParams half;
       half << Eigen::Vector3d::Constant(bounds.rotation_bound_rad), Eigen::Vector3d::Constant(bounds.translation_bound_mm);
@@ -90,7 +95,7 @@ void add_bench_commands(CLI::App& app, Action* action) {
         const double nearest = c3reg::nearest_depth_mm({target_render.depth_mm});
         const double error_mm = c3reg::simplification_error_mm(*camera, nearest, a->simplify_px);
         simplified = c3reg::simplify_mesh(mesh, error_mm);
-        simple_renderer = registry.create<c3reg::Renderer>("embree", c3reg::default_params(registry.require(c3reg::ComponentKind::Renderer, "embree")));
+        simple_renderer = make_renderer();
         simple_renderer->set_mesh(simplified.mesh);
         simple_objective = std::make_unique<c3reg::EdgeObjective>(*simple_renderer, *loss, *camera, cv::Mat(), edges,
                                                                   std::vector<Eigen::Isometry3d>{pose},
@@ -124,6 +129,7 @@ void add_bench_commands(CLI::App& app, Action* action) {
       ResultFields out;
       out.text("machine", machine);
       out.text("mesh", a->mesh);
+      out.text("renderer", a->renderer);
       out.count("width_px", camera->width_px());
       out.count("height_px", camera->height_px());
       out.number("scale", a->scale, 4);
@@ -135,8 +141,8 @@ void add_bench_commands(CLI::App& app, Action* action) {
       out.count("triangles", static_cast<long>(mesh.triangle_count()));
       out.number("bvh_build_ms", build_ms, 1);
       if (!a->json) {
-        std::printf("machine: %s\nmesh: %s (%zu triangles), BVH build %.1f ms\nimage: %dx%d (scale %g), %zu rays\n",
-                    machine.c_str(), a->mesh.c_str(), mesh.triangle_count(), build_ms,
+        std::printf("machine: %s\nmesh: %s (%zu triangles)\nrenderer: %s, set_mesh %.1f ms\nimage: %dx%d (scale %g), %zu rays\n",
+                    machine.c_str(), a->mesh.c_str(), mesh.triangle_count(), a->renderer.c_str(), build_ms,
                     camera->width_px(), camera->height_px(), a->scale, active);
         std::printf("keyframe_eval_ms: %.3f\nrender_ms: %.3f\nrays_per_second: %.3g\nrepetitions: %d (medians)\n", e, rm,
                     active / (rm / 1000.0), a->repetitions);
