@@ -250,6 +250,93 @@ TEST_CASE("raster renderer: a small, distant triangle seen almost edge-on has no
     }
 }
 
+TEST_CASE("raster renderer: a thin triangle seen obliquely is drawn where it is, and nowhere else", "[renderer][raster]") {
+  // As above, but its plane passes 3 mm from the camera centre: oblique, not edge-on, so it must be drawn. Rays over
+  // its angular bounding box and 20 % beyond; each is classified in double precision (Möller-Trumbore), and a ray
+  // clearly inside must hit at the right distance, one clearly outside must miss.
+  const Eigen::Vector3d a(7.48, -37.44, 73.11), b = a + Eigen::Vector3d(0.02, -0.17, 0.32);
+  const Eigen::Vector3d in_plane = a.cross(b).cross(a).normalized(), normal = a.cross(b).normalized();
+  const Eigen::Vector3d c = a + 0.3 * in_plane + 3.0 * normal;
+  Mesh thin;
+  thin.vertices_mm = {a.cast<float>(), b.cast<float>(), c.cast<float>()};
+  thin.faces = {{0, 1, 2}};
+  const Eigen::Vector3d axis = ((a + b + c) / 3).normalized(), side = axis.unitOrthogonal(), up = axis.cross(side);
+  double x_lo = 1e9, x_hi = -1e9, y_lo = 1e9, y_hi = -1e9;
+  for (const Eigen::Vector3d& corner : {a, b, c}) {
+    const double x = corner.dot(side) / corner.dot(axis), y = corner.dot(up) / corner.dot(axis);
+    x_lo = std::min(x_lo, x), x_hi = std::max(x_hi, x), y_lo = std::min(y_lo, y), y_hi = std::max(y_hi, y);
+  }
+  const double pad_x = 0.2 * (x_hi - x_lo), pad_y = 0.2 * (y_hi - y_lo);
+  RayTable rays;
+  rays.width_px = rays.height_px = 121;
+  for (int v = 0; v < rays.height_px; ++v)
+    for (int u = 0; u < rays.width_px; ++u) {
+      const double x = x_lo - pad_x + (x_hi - x_lo + 2 * pad_x) * u / 120.0;
+      const double y = y_lo - pad_y + (y_hi - y_lo + 2 * pad_y) * v / 120.0;
+      rays.ray_camera.push_back((axis + x * side + y * up).normalized().cast<float>());
+      rays.active.push_back(1);
+    }
+  RasterRenderer renderer(1);
+  renderer.set_mesh(thin);
+  RenderResult result;
+  renderer.render(rays, Eigen::Isometry3d::Identity(), c3reg::kRenderDepth | c3reg::kRenderPrimitive, &result);
+  int inside = 0;
+  for (int v = 0; v < rays.height_px; ++v)
+    for (int u = 0; u < rays.width_px; ++u) {
+      const Eigen::Vector3d d = rays.ray_camera[rays.index(u, v)].cast<double>();
+      const Eigen::Vector3d e1 = b - a, e2 = c - a, pv = d.cross(e2), tv = -a, qv = tv.cross(e1);
+      const double inv = 1 / e1.dot(pv), s = tv.dot(pv) * inv, t_bary = d.dot(qv) * inv, t_mm = e2.dot(qv) * inv;
+      const double margin = std::min({s, t_bary, 1 - s - t_bary});
+      const bool hit = result.primitive_id.at<int32_t>(v, u) >= 0;
+      INFO("pixel (" << u << ", " << v << ") barycentric " << s << ", " << t_bary << " distance " << t_mm << " mm");
+      if (margin > 1e-3) {
+        ++inside;
+        REQUIRE(hit);
+        REQUIRE(result.depth_mm.at<float>(v, u) == Approx(t_mm * d.z()).epsilon(1e-5));
+      } else if (margin < -1e-3) {
+        REQUIRE_FALSE(hit);
+      }
+    }
+  CHECK(inside > 100);  // the grid spans the thin triangle: a few hundred of its rays fall inside
+}
+
+TEST_CASE("raster renderer: tables with one ray, or one row of rays, on a cube face", "[renderer][raster]") {
+  // A face holding one ray (or one row) has a field of zero width: its bounding planes must not coincide, or
+  // triangles clipped to them are lost. Every ray from inside a closed sphere hits it, at Embree's distance.
+  const Mesh sphere = uv_sphere(50.0, 60, 120);
+  EmbreeRenderer embree;
+  RasterRenderer raster(1);
+  embree.set_mesh(sphere);
+  raster.set_mesh(sphere);
+  const Eigen::Isometry3d T_model_camera = pose(10, -20, 30, Eigen::Vector3d(3, -2, 5));
+  int tables = 0;
+  for (int i = 0; i < 40; ++i) {
+    // A direction per table, on all six faces; then the same as a row of five rays about it.
+    const double theta = std::acos(1 - 2 * (i + 0.5) / 40), phi = i * 2.399963;
+    const Eigen::Vector3d d(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta));
+    const Eigen::Vector3d side = d.unitOrthogonal();
+    for (int width : {1, 5}) {
+      RayTable rays;
+      rays.width_px = width;
+      rays.height_px = 1;
+      for (int u = 0; u < width; ++u) {
+        rays.ray_camera.push_back((d + 0.01 * (u - width / 2) * side).normalized().cast<float>());
+        rays.active.push_back(1);
+      }
+      RenderResult expected, drawn;
+      embree.render(rays, T_model_camera, c3reg::kRenderDepth | c3reg::kRenderPrimitive, &expected);
+      raster.render(rays, T_model_camera, c3reg::kRenderDepth | c3reg::kRenderPrimitive, &drawn);
+      INFO("direction " << d.transpose() << ", " << width << " rays");
+      REQUIRE(cv::countNonZero(drawn.primitive_id < 0) == 0);
+      const Agreement agreement = compare(expected, drawn);
+      CHECK(agreement.disagreeing == 0);
+      CHECK(agreement.max_depth_difference_mm < 1e-3);
+      ++tables;
+    }
+  }
+  CHECK(tables == 80);
+}
+
 TEST_CASE("raster renderer: the Embree renderer's image of the CT colon through C3VD's omnidirectional camera",
           "[renderer][raster]") {
   // The transverse CT colon seen from five points along its centreline, through the Olympus omni model at 1/8 and
@@ -318,6 +405,22 @@ TEST_CASE("raster renderer: a ray table changed in place is binned again", "[ren
   REQUIRE_FALSE(identical(after.depth_mm, before.depth_mm));
 }
 
+TEST_CASE("raster renderer: a mask changed in one pixel is binned again", "[renderer][raster]") {
+  // 128 x 128 rays: more than the fingerprint's sample of directions, so only a hash of every active flag sees
+  // that pixel 1 was masked out.
+  const Mesh plane = plane_z(100.0, 1000.0, false);
+  RayTable rays = pinhole_rays(128, 128, 100.0);
+  RasterRenderer renderer(1);
+  renderer.set_mesh(plane);
+  RenderResult before, after;
+  renderer.render(rays, Eigen::Isometry3d::Identity(), c3reg::kRenderPrimitive, &before);
+  REQUIRE(before.primitive_id.at<int32_t>(0, 1) >= 0);
+  rays.active[1] = 0;
+  renderer.render(rays, Eigen::Isometry3d::Identity(), c3reg::kRenderPrimitive, &after);
+  CHECK(after.primitive_id.at<int32_t>(0, 1) < 0);
+  CHECK(cv::countNonZero(after.primitive_id != before.primitive_id) == 1);
+}
+
 TEST_CASE("raster renderer: broken meshes, parameters and calls are refused", "[renderer][raster]") {
   REQUIRE_THROWS_WITH(RasterRenderer(-1), Catch::Contains("threads -1"));
   REQUIRE_THROWS_WITH(RasterRenderer(0, 0), Catch::Contains("chunk_triangles 0"));
@@ -335,6 +438,15 @@ TEST_CASE("raster renderer: broken meshes, parameters and calls are refused", "[
   short_table.active.pop_back();
   REQUIRE_THROWS_WITH(renderer.render(short_table, Eigen::Isometry3d::Identity(), c3reg::kRenderDepth, &result),
                       Catch::Contains("active flags"));
+  // The same, for a table whose bins are already cached: it is checked before its fingerprint is taken.
+  RayTable cached = rays;
+  renderer.render(cached, Eigen::Isometry3d::Identity(), c3reg::kRenderDepth, &result);
+  cached.active.pop_back();
+  REQUIRE_THROWS_WITH(renderer.render(cached, Eigen::Isometry3d::Identity(), c3reg::kRenderDepth, &result),
+                      Catch::Contains("active flags"));
+  Mesh not_finite = plane_z(1.0, 1.0, false);
+  not_finite.vertices_mm[2].y() = std::nanf("");
+  REQUIRE_THROWS_WITH(renderer.set_mesh(not_finite), Catch::Contains("vertex 2") && Catch::Contains("not finite"));
   REQUIRE_THROWS_WITH(renderer.render_occlusion(rays, Eigen::Isometry3d::Identity(), 20.0, &result.depth_mm),
                       Catch::Contains("cannot render occlusion"));
 }

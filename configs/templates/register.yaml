@@ -74,7 +74,7 @@ camera:                        # the Olympus CF-HQ190L (configs/cameras/olympus_
   d: 0.00288273829525059
   e: -0.00296316513429569
   stretch_convention: paper
-renderer: embree               # or raster: the same image, drawn triangle by triangle (faster on meshes of ~1e4-1e5 triangles at fine stages)
+renderer: embree               # or raster: the same image, drawn triangle by triangle (faster on meshes of ~1e4-1e5 triangles; slower at coarse stages on meshes of ~4e5)
 depth_estimator:               # network depth written to depth/NNNN.png in C3VD's 16-bit encoding
   plugin: files
   folder: depth

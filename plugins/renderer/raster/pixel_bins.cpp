@@ -10,6 +10,8 @@
 namespace c3reg {
 namespace {
 
+constexpr float kFieldPad = 1e-5f;  // face coordinates (tan of the angle off the face's axis)
+
 // Face f = 2·axis + (sign < 0): +x, -x, +y, -y, +z, -z. Ties go to the lower face index, so every ray has one face.
 int face_of(const Eigen::Vector3f& d) {
   int axis = 0;
@@ -85,8 +87,13 @@ PixelBins bin_rays(const RayTable& rays, double rays_per_cell) {
     face.q0 = q_min;
     face.p1 = p_max;
     face.q1 = q_max;
-    face.bound_planes = {bound_plane(face, face.u_axis, p_min, true), bound_plane(face, face.u_axis, p_max, false),
-                         bound_plane(face, face.v_axis, q_min, true), bound_plane(face, face.v_axis, q_max, false)};
+    // The planes stand kFieldPad outside the outermost rays. With one ray on a face, or one row or column of them,
+    // two opposite planes would otherwise be one plane with opposite normals, and a triangle clipped to both would
+    // keep only what rounding left of it, so that triangles covering the ray were lost.
+    face.bound_planes = {bound_plane(face, face.u_axis, p_min - kFieldPad, true),
+                         bound_plane(face, face.u_axis, p_max + kFieldPad, false),
+                         bound_plane(face, face.v_axis, q_min - kFieldPad, true),
+                         bound_plane(face, face.v_axis, q_max + kFieldPad, false)};
 
     auto cell_of = [&](std::size_t k) {
       const int cp = std::min(face.cells_p - 1, static_cast<int>((p[k] - face.p0) * face.inv_cell));

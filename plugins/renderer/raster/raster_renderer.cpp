@@ -45,7 +45,7 @@ struct DepthBuffer {
   }
 };
 
-// Nearest first; between equal distances the lower face index, so the image does not depend on the order triangles
+// Nearest first; between equal distances the lower triangle index, so the image does not depend on the order triangles
 // are drawn in (chunks, threads).
 inline bool nearer(float t, int32_t tri, float best_t, int32_t best_tri) {
   return t < best_t || (t == best_t && best_tri >= 0 && tri < best_tri);
@@ -62,8 +62,8 @@ struct TriangleSetup {
   float t_min_mm, t_max_mm;
 };
 
-// A triangle whose plane passes this close to the camera centre, relative to its size and distance, is seen edge-on:
-// it covers no ray beyond rounding, and its edge planes would nearly coincide.
+// A triangle whose plane passes closer to the camera centre than this fraction of its farthest corner's distance is
+// seen edge-on: it covers no ray beyond rounding, and its edge planes would nearly coincide.
 constexpr float kEdgeOnRelative = 1e-5f;
 
 void transform_corners(const Vec3* corners_model_mm, const Eigen::Matrix3f& R_camera_model,
@@ -282,7 +282,7 @@ RasterRenderer::RasterRenderer(int threads, int chunk_triangles, double rays_per
     : threads_(threads), chunk_triangles_(chunk_triangles), rays_per_cell_(rays_per_cell) {
   if (threads < 0) fail("raster: threads " + std::to_string(threads) + " must be >= 0 (0 = every core)");
   if (chunk_triangles < 1) fail("raster: chunk_triangles " + std::to_string(chunk_triangles) + " must be >= 1");
-  if (!(rays_per_cell > 0)) fail("raster: rays_per_cell must be > 0");
+  if (!(rays_per_cell > 0)) fail("raster: rays_per_cell " + std::to_string(rays_per_cell) + " must be > 0");
 }
 
 void RasterRenderer::set_mesh(const Mesh& mesh) {
@@ -300,9 +300,9 @@ void RasterRenderer::set_mesh(const Mesh& mesh) {
            std::to_string(vertex_count) + ")");
     }
   }
-  for (const Vec3& v : mesh.vertices_mm) {
-    if (!v.allFinite()) fail("raster: the mesh has a vertex that is not finite");
-    box.extend(v);
+  for (std::size_t k = 0; k < mesh.vertices_mm.size(); ++k) {
+    if (!mesh.vertices_mm[k].allFinite()) fail("raster: vertex " + std::to_string(k) + " of the mesh is not finite");
+    box.extend(mesh.vertices_mm[k]);
   }
   // Triangles in Morton order of their centroids, so a chunk is a compact patch of surface with a small sphere.
   const Vec3 extent = box.sizes().cwiseMax(1e-6f);
@@ -347,19 +347,33 @@ void RasterRenderer::set_mesh(const Mesh& mesh) {
 }
 
 std::shared_ptr<const PixelBins> RasterRenderer::bins_for(const RayTable& rays) const {
-  // A fingerprint of a sample of the rays: a table freed and another built at the same address with the same size
-  // (a new camera or mask) must not reuse the old bins.
-  uint64_t fingerprint = 1469598103934665603ull;
+  // Checked on every call, cache hit or not: the fingerprint below reads active[i] for every ray.
   const std::size_t n = rays.ray_camera.size();
-  const std::size_t stride = std::max<std::size_t>(1, n / 4096);
-  for (std::size_t i = 0; i < n; i += stride) {
-    uint32_t bits[3];
-    std::memcpy(bits, rays.ray_camera[i].data(), sizeof bits);
-    for (uint32_t b : bits) fingerprint = (fingerprint ^ b) * 1099511628211ull;
-    fingerprint = (fingerprint ^ rays.active[i]) * 1099511628211ull;
+  if (n != static_cast<std::size_t>(rays.width_px) * rays.height_px || rays.active.size() != n) {
+    fail("raster: ray table of " + std::to_string(rays.width_px) + "x" + std::to_string(rays.height_px) + " px has " +
+         std::to_string(n) + " rays and " + std::to_string(rays.active.size()) + " active flags");
   }
-  {
-    std::lock_guard<std::mutex> lock(cache_mutex_);
+  // A fingerprint, so that a table freed and another built at the same address and size (a new camera or mask),
+  // or one rewritten in place, does not reuse the old bins. Every active flag counts, because a new mask may differ
+  // from the old in a few pixels; the flags are one byte a pixel and hashed eight at a time. Of the directions a
+  // sample suffices: a new camera moves nearly every ray.
+  uint64_t fingerprint = 1469598103934665603ull;
+  auto mix = [&fingerprint](uint64_t word) { fingerprint = (fingerprint ^ word) * 1099511628211ull; };
+  std::size_t i = 0;
+  for (; i + 8 <= n; i += 8) {
+    uint64_t word;
+    std::memcpy(&word, rays.active.data() + i, sizeof word);
+    mix(word);
+  }
+  for (; i < n; ++i) mix(rays.active[i]);
+  const std::size_t stride = std::max<std::size_t>(1, n / 4096);
+  for (std::size_t k = 0; k < n; k += stride) {
+    uint32_t bits[3];
+    std::memcpy(bits, rays.ray_camera[k].data(), sizeof bits);
+    for (uint32_t b : bits) mix(b);
+  }
+  // Looked up under the lock; binned outside it, so that threads drawing with tables already binned do not wait.
+  auto find = [&]() -> std::shared_ptr<const PixelBins> {
     for (auto it = cache_.begin(); it != cache_.end(); ++it) {
       if (it->rays_data == rays.ray_camera.data() && it->width_px == rays.width_px &&
           it->height_px == rays.height_px && it->fingerprint == fingerprint) {
@@ -369,9 +383,15 @@ std::shared_ptr<const PixelBins> RasterRenderer::bins_for(const RayTable& rays) 
         return hit.bins;
       }
     }
+    return nullptr;
+  };
+  {
+    std::lock_guard<std::mutex> lock(cache_mutex_);
+    if (auto hit = find()) return hit;
   }
   auto bins = std::make_shared<const PixelBins>(bin_rays(rays, rays_per_cell_));
   std::lock_guard<std::mutex> lock(cache_mutex_);
+  if (auto hit = find()) return hit;  // another thread binned the same table meanwhile: keep one copy
   if (cache_.size() >= kMaxCachedTables) cache_.erase(cache_.begin());
   cache_.push_back({rays.ray_camera.data(), rays.width_px, rays.height_px, fingerprint, bins});
   return bins;
