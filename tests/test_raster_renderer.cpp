@@ -385,40 +385,37 @@ TEST_CASE("raster renderer: the Embree renderer's image of the CT colon through 
   }
 }
 
-TEST_CASE("raster renderer: a ray table changed in place is binned again", "[renderer][raster]") {
+TEST_CASE("raster renderer: a ray table whose rays or mask change in place is binned again", "[renderer][raster]") {
   // The renderer keeps the bins of the tables it has seen; a table whose rays change at the same address and size
   // (a new camera or mask in the caller's buffer) must not be drawn with the old bins.
   const Mesh plane = plane_z(100.0, 1000.0, false);
-  RayTable rays = pinhole_rays(48, 36, 40.0);
   RasterRenderer renderer(1);
   renderer.set_mesh(plane);
   RenderResult before, after;
-  renderer.render(rays, Eigen::Isometry3d::Identity(), c3reg::kRenderDepth, &before);
-  const RayTable tilted_source = pinhole_rays(48, 36, 20.0);  // a wider lens, written into the same buffer
-  std::copy(tilted_source.ray_camera.begin(), tilted_source.ray_camera.end(), rays.ray_camera.begin());
-  renderer.render(rays, Eigen::Isometry3d::Identity(), c3reg::kRenderDepth, &after);
-  RasterRenderer fresh(1);
-  fresh.set_mesh(plane);
-  RenderResult expected;
-  fresh.render(rays, Eigen::Isometry3d::Identity(), c3reg::kRenderDepth, &expected);
-  REQUIRE(identical(after.depth_mm, expected.depth_mm));
-  REQUIRE_FALSE(identical(after.depth_mm, before.depth_mm));
-}
-
-TEST_CASE("raster renderer: a mask changed in one pixel is binned again", "[renderer][raster]") {
-  // 128 x 128 rays: more than the fingerprint's sample of directions, so only a hash of every active flag sees
-  // that pixel 1 was masked out.
-  const Mesh plane = plane_z(100.0, 1000.0, false);
-  RayTable rays = pinhole_rays(128, 128, 100.0);
-  RasterRenderer renderer(1);
-  renderer.set_mesh(plane);
-  RenderResult before, after;
-  renderer.render(rays, Eigen::Isometry3d::Identity(), c3reg::kRenderPrimitive, &before);
-  REQUIRE(before.primitive_id.at<int32_t>(0, 1) >= 0);
-  rays.active[1] = 0;
-  renderer.render(rays, Eigen::Isometry3d::Identity(), c3reg::kRenderPrimitive, &after);
-  CHECK(after.primitive_id.at<int32_t>(0, 1) < 0);
-  CHECK(cv::countNonZero(after.primitive_id != before.primitive_id) == 1);
+  SECTION("a wider lens written into the same buffer") {
+    RayTable rays = pinhole_rays(48, 36, 40.0);
+    renderer.render(rays, Eigen::Isometry3d::Identity(), c3reg::kRenderDepth, &before);
+    const RayTable tilted_source = pinhole_rays(48, 36, 20.0);
+    std::copy(tilted_source.ray_camera.begin(), tilted_source.ray_camera.end(), rays.ray_camera.begin());
+    renderer.render(rays, Eigen::Isometry3d::Identity(), c3reg::kRenderDepth, &after);
+    RasterRenderer fresh(1);
+    fresh.set_mesh(plane);
+    RenderResult expected;
+    fresh.render(rays, Eigen::Isometry3d::Identity(), c3reg::kRenderDepth, &expected);
+    REQUIRE(identical(after.depth_mm, expected.depth_mm));
+    REQUIRE_FALSE(identical(after.depth_mm, before.depth_mm));
+  }
+  SECTION("a mask changed in one pixel") {
+    // 128 x 128 rays: more than the fingerprint's sample of directions, so only a hash of every active flag sees
+    // that pixel 1 was masked out.
+    RayTable rays = pinhole_rays(128, 128, 100.0);
+    renderer.render(rays, Eigen::Isometry3d::Identity(), c3reg::kRenderPrimitive, &before);
+    REQUIRE(before.primitive_id.at<int32_t>(0, 1) >= 0);
+    rays.active[1] = 0;
+    renderer.render(rays, Eigen::Isometry3d::Identity(), c3reg::kRenderPrimitive, &after);
+    CHECK(after.primitive_id.at<int32_t>(0, 1) < 0);
+    CHECK(cv::countNonZero(after.primitive_id != before.primitive_id) == 1);
+  }
 }
 
 TEST_CASE("raster renderer: broken meshes, parameters and calls are refused", "[renderer][raster]") {

@@ -141,7 +141,8 @@ void add_bench_commands(CLI::App& app, Action* action) {
       out.count("triangles", static_cast<long>(mesh.triangle_count()));
       out.number("bvh_build_ms", build_ms, 1);
       if (!a->json) {
-        std::printf("machine: %s\nmesh: %s (%zu triangles)\nrenderer: %s, set_mesh %.1f ms\nimage: %dx%d (scale %g), %zu rays\n",
+        std::printf("machine: %s\nmesh: %s (%zu triangles)\nrenderer: %s, set_mesh %.1f ms\n"
+                    "image: %dx%d (scale %g), %zu rays\n",
                     machine.c_str(), a->mesh.c_str(), mesh.triangle_count(), a->renderer.c_str(), build_ms,
                     camera->width_px(), camera->height_px(), a->scale, active);
         std::printf("keyframe_eval_ms: %.3f\nrender_ms: %.3f\nrays_per_second: %.3g\nrepetitions: %d (medians)\n", e, rm,

@@ -40,7 +40,8 @@ struct CubeFace {
     return cell_sum[(q_hi + 1) * w + p_hi + 1] - cell_sum[q_lo * w + p_hi + 1] - cell_sum[(q_hi + 1) * w + p_lo] +
            cell_sum[q_lo * w + p_lo];
   }
-  // The coordinate along the face's axis, > 0 in front of the face; a direction's (p, q) are d[u_axis] and d[v_axis] over it.
+  // The coordinate along the face's axis, > 0 in front of the face; a direction's (p, q) are d[u_axis] and d[v_axis]
+  // over it.
   float axis_coordinate(const Eigen::Vector3f& d) const { return sign * d[axis]; }
 };
 
