@@ -41,4 +41,12 @@ RayTable make_ray_table(const CameraModel& camera, const cv::Mat& mask) {
   return table;
 }
 
+void check_ray_table(const RayTable& rays, const std::string& who) {
+  const std::size_t pixel_count = static_cast<std::size_t>(rays.width_px) * rays.height_px;
+  if (rays.ray_camera.size() != pixel_count || rays.active.size() != pixel_count) {
+    fail(who + ": ray table of " + std::to_string(rays.width_px) + "x" + std::to_string(rays.height_px) + " px has " +
+         std::to_string(rays.ray_camera.size()) + " rays and " + std::to_string(rays.active.size()) + " active flags");
+  }
+}
+
 }  // namespace c3reg

@@ -23,4 +23,9 @@ Mesh load_obj(const std::string& path);
 // renamed, so an existing file is never half-overwritten.
 void save_obj(const Mesh& mesh, const std::string& path);
 
+// What every renderer's set_mesh needs before it builds anything: at least one face and one vertex, and every
+// index in range (a BVH builder or a rasterizer would read past the vertices otherwise). Throws Error prefixed with
+// `who` ("embree", "raster"), naming the first bad face and its index.
+void check_renderable(const Mesh& mesh, const std::string& who);
+
 }  // namespace c3reg

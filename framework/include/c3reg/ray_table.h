@@ -22,4 +22,7 @@ struct RayTable {
 // mask: empty (all pixels), or CV_8U of the camera's size where non-zero marks the usable image.
 RayTable make_ray_table(const CameraModel& camera, const cv::Mat& mask);
 
+// A renderer's check of a table it is given: one ray and one active flag per pixel. Throws Error prefixed with `who`.
+void check_ray_table(const RayTable& rays, const std::string& who);
+
 }  // namespace c3reg

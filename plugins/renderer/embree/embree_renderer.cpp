@@ -324,20 +324,7 @@ void EmbreeRenderer::throw_if_device_failed(const std::string& during) {
 }
 
 void EmbreeRenderer::set_mesh(const Mesh& mesh) {
-  if (mesh.faces.empty() || mesh.vertices_mm.empty()) {
-    fail("embree: the mesh is empty (" + std::to_string(mesh.vertices_mm.size()) + " vertices, " +
-         std::to_string(mesh.faces.size()) + " faces)");
-  }
-  // Embree does not check indices, and one out of range would crash inside the BVH build.
-  const long vertex_count = static_cast<long>(mesh.vertices_mm.size());
-  for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
-    const Eigen::Vector3i& face = mesh.faces[f];
-    if (face.minCoeff() < 0 || face.maxCoeff() >= vertex_count) {
-      fail("embree: face " + std::to_string(f) + " has vertex index " +
-           std::to_string(face.minCoeff() < 0 ? face.minCoeff() : face.maxCoeff()) + " outside [0, " +
-           std::to_string(vertex_count) + ")");
-    }
-  }
+  check_renderable(mesh, "embree");  // Embree does not check indices; one out of range would crash the BVH build
   if (scene_) {
     rtcReleaseScene(scene_);
     scene_ = nullptr;
@@ -370,12 +357,7 @@ void EmbreeRenderer::set_mesh(const Mesh& mesh) {
 
 void EmbreeRenderer::check_can_render(const RayTable& rays) const {
   if (!scene_) fail("embree: render() called before set_mesh()");
-  const std::size_t pixel_count = static_cast<std::size_t>(rays.width_px) * rays.height_px;
-  if (rays.ray_camera.size() != pixel_count || rays.active.size() != pixel_count) {
-    fail("embree: ray table of " + std::to_string(rays.width_px) + "x" + std::to_string(rays.height_px) +
-         " px has " + std::to_string(rays.ray_camera.size()) + " rays and " + std::to_string(rays.active.size()) +
-         " active flags");
-  }
+  check_ray_table(rays, "embree");
 }
 
 void EmbreeRenderer::render(const RayTable& rays, const Eigen::Isometry3d& T_model_camera, unsigned outputs,

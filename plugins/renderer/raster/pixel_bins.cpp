@@ -43,10 +43,7 @@ Eigen::Vector3f bound_plane(const CubeFace& face, int along, float at, bool abov
 
 PixelBins bin_rays(const RayTable& rays, double rays_per_cell) {
   const std::size_t pixel_count = static_cast<std::size_t>(rays.width_px) * rays.height_px;
-  if (rays.ray_camera.size() != pixel_count || rays.active.size() != pixel_count) {
-    fail("raster: ray table of " + std::to_string(rays.width_px) + "x" + std::to_string(rays.height_px) + " px has " +
-         std::to_string(rays.ray_camera.size()) + " rays and " + std::to_string(rays.active.size()) + " active flags");
-  }
+  check_ray_table(rays, "raster");
   if (!(rays_per_cell > 0)) fail("raster: rays per cell " + std::to_string(rays_per_cell) + " must be > 0");
   PixelBins bins;
   bins.width_px = rays.width_px;

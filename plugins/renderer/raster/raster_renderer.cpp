@@ -286,20 +286,8 @@ RasterRenderer::RasterRenderer(int threads, int chunk_triangles, double rays_per
 }
 
 void RasterRenderer::set_mesh(const Mesh& mesh) {
-  if (mesh.faces.empty() || mesh.vertices_mm.empty()) {
-    fail("raster: the mesh is empty (" + std::to_string(mesh.vertices_mm.size()) + " vertices, " +
-         std::to_string(mesh.faces.size()) + " faces)");
-  }
-  const long vertex_count = static_cast<long>(mesh.vertices_mm.size());
+  check_renderable(mesh, "raster");
   Eigen::AlignedBox3f box;
-  for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
-    const Eigen::Vector3i& face = mesh.faces[f];
-    if (face.minCoeff() < 0 || face.maxCoeff() >= vertex_count) {
-      fail("raster: face " + std::to_string(f) + " has vertex index " +
-           std::to_string(face.minCoeff() < 0 ? face.minCoeff() : face.maxCoeff()) + " outside [0, " +
-           std::to_string(vertex_count) + ")");
-    }
-  }
   for (std::size_t k = 0; k < mesh.vertices_mm.size(); ++k) {
     if (!mesh.vertices_mm[k].allFinite()) fail("raster: vertex " + std::to_string(k) + " of the mesh is not finite");
     box.extend(mesh.vertices_mm[k]);
@@ -348,11 +336,8 @@ void RasterRenderer::set_mesh(const Mesh& mesh) {
 
 std::shared_ptr<const PixelBins> RasterRenderer::bins_for(const RayTable& rays) const {
   // Checked on every call, cache hit or not: the fingerprint below reads active[i] for every ray.
+  check_ray_table(rays, "raster");
   const std::size_t n = rays.ray_camera.size();
-  if (n != static_cast<std::size_t>(rays.width_px) * rays.height_px || rays.active.size() != n) {
-    fail("raster: ray table of " + std::to_string(rays.width_px) + "x" + std::to_string(rays.height_px) + " px has " +
-         std::to_string(n) + " rays and " + std::to_string(rays.active.size()) + " active flags");
-  }
   // A fingerprint, so that a table freed and another built at the same address and size (a new camera or mask),
   // or one rewritten in place, does not reuse the old bins. Every active flag counts, because a new mask may differ
   // from the old in a few pixels; the flags are one byte a pixel and hashed eight at a time. Of the directions a
