@@ -54,7 +54,8 @@ EdgeObjective::EdgeObjective(const Renderer& renderer, const Loss& loss, const C
   if (!labels_.frames.empty() && labels_.frames.size() != T_world_camera.size())
     fail("internal error: the objective's frame numbers differ in number from its targets");
   if (domain_ == FeatureDomain::Colour && ((needs_ | target_needs_) & kNeedDepth))
-    fail("the loss compares depth, which the colour domain does not have; use an edge loss");
+    fail("loss '" + labels_.loss + "' compares depth, which the colour domain does not have; use an edge loss "
+         "(e.g. --set loss=edge_product)");
   rays_ = make_ray_table(camera, scope_mask);
   if (domain_ == FeatureDomain::Colour) {
     // The scope's light sits at the lens, so a frame darkens with the square of the distance along the ray; that
