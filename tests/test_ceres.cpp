@@ -281,6 +281,8 @@ TEST_CASE("stages: a ceres stage after CMA-ES lowers the loss CMA-ES alone reach
   CHECK(two["stages"][0]["best_loss"].as<double>() == one["stages"][0]["best_loss"].as<double>());
   CHECK(two["stages"][1]["optimizer"].as<std::string>() == "ceres");
   CHECK(two["stages"][1]["evaluations"].as<long>() > 0);
-  CHECK(two["stages"][1]["evaluations"].as<long>() <= 150);
+  // The cap holds per run of the optimizer: a stage that ends at a face re-runs about its result with a budget of
+  // its own (`recentres` of them).
+  CHECK(two["stages"][1]["evaluations"].as<long>() <= 150 * (1 + two["stages"][1]["recentres"].as<long>()));
   CHECK(two["loss_final"].as<double>() < one["loss_final"].as<double>());
 }

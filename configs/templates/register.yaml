@@ -79,6 +79,7 @@ depth_estimator:               # network depth written to depth/NNNN.png in C3VD
   plugin: files
   folder: depth
 loss: edge_product             # the paper's proposed loss (or edge_ncc, edge_l1, edge_l2, edge_dice, depth_l1, depth_l2, depth_ncc, depth_gc)
+                               # depth_gc was far more accurate on synthetic GAN-like depth, the paper's edge product on a real network's (docs/results.md): try both
 optimizer:                     # one per scale, the default schedule (stage_schedule.h); the first is the paper's CMA-ES
   - {plugin: cmaes, population: 100, sigma0: 0.1, tol_sigma: 0.01}
   - {plugin: cmaes, population: 24, sigma0: 0.3, tol_sigma: 0.005}
