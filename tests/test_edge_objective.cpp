@@ -116,7 +116,7 @@ TEST_CASE("edge objective, colour domain: a loss that reads depth is refused") {
   CHECK_THROWS_WITH(c3reg::EdgeObjective(scene.renderer, depth_loss, scene.camera, cv::Mat(), c3reg::EdgeSettings{},
                                          scene.T_world_camera, scene.target, scene.T_world_model, scene.half_range, 1,
                                          c3reg::FeatureDomain::Colour),
-                    Catch::Contains("colour domain"));
+                    Catch::Contains("colour domain") && Catch::Contains("--set loss=edge_product"));
 }
 
 TEST_CASE("edge objective: each keyframe's target is prepared once and every cost gets its own", "[objective]") {

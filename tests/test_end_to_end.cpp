@@ -136,7 +136,8 @@ TEST_CASE("the colour domain registers a matte sequence from its frames' edges, 
   // Two stages of 12 x 25 at 1/4 and 1/2 of the fixture's 338x270, one recentring, no quality report: 13 s on the
   // loaded 2-core VM.
   auto reg = c3reg_test::run_c3reg("register " + seq + "/config.yaml --quiet --out " + out / "result" +
-                                   " --set registration.domain=colour --set loss=edge_product --set keyframes.K=3 --set optimizer=cmaes"
+                                   " --set registration.domain=colour --set loss=edge_product"
+                                   " --set keyframes.K=3 --set optimizer=cmaes"
                                    " --set optimizer.population=12 --set optimizer.max_generations=25"
                                    " --set 'registration.scales=[0.25,0.5]' --set registration.face_recentres=1"
                                    " --set quality.uncertainty=false --set quality.frame_scores=false"

@@ -347,9 +347,9 @@ void synthesize_sequence(const SequenceSynthSettings& s, const Registry& registr
   depth_est["folder"] = "depth";
   config["depth_estimator"] = depth_est;
   // Gradient correlation, not the paper's edge product: on this GAN-like depth, a search of the finest stage started
-  // at the truth stays there with depth_gc and walks 0.2-0.85 mm away with edge_product, which does so even on
-  // the true depth (benchmarks/loss_bias.sh, docs/results.md "Where the loss puts its minimum"). The template for
-  // real recordings keeps edge_product: the paper found it the more robust to a real network's errors.
+  // at the truth stays there with depth_gc and walks 0.2-0.7 mm away with edge_product (up to 0.85 mm even on the
+  // true depth; benchmarks/loss_bias.sh, docs/results.md "Where the loss puts its minimum"). The template for real
+  // recordings keeps edge_product: the paper found it the more robust to a real network's errors.
   config["loss"] = "depth_gc";
   // The measured coarse-to-fine schedule (stage_schedule.h), written out so that the config shows what it runs:
   // stage images about 169, 338 and 675 px wide whatever the sequence's resolution (on half-resolution sequences a
