@@ -15,3 +15,9 @@ bench_header() {
   echo "== machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'), $(date -u +%Y-%m-%dT%H:%M:%SZ)"
   echo "== c3reg: $("$C3REG" --version)"
 }
+# An awk function the summaries share: median(g, a, n) of a[g, 1] .. a[g, n] (an insertion sort: a few runs per group).
+# Prepend it to an awk program: awk "$AWK_MEDIAN"' ...'.
+AWK_MEDIAN='function median(g, a, n,   i, j, t, v) { for (i = 1; i <= n; i++) v[i] = a[g, i]
+    for (i = 1; i <= n; i++) for (j = i + 1; j <= n; j++) if (v[j] < v[i]) { t = v[i]; v[i] = v[j]; v[j] = t }
+    return n % 2 ? v[(n + 1) / 2] : (v[n / 2] + v[n / 2 + 1]) / 2 }
+'

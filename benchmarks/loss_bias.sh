@@ -36,14 +36,10 @@ mkdir -p "$OUT/runs"
 C3REG=$(realpath "$C3REG")
 export C3REG OUT WORK DEPTH SET ROT_BOUND TRANS_BOUND OPTIMIZER
 
-# One probe: sequence folder, loss -> one CSV row on stdout.
+# One probe: sequence folder, loss, the sequence's finest scale and its truth (no spaces) -> one CSV row on stdout.
 one_probe() {
-  local seq=$1 loss=$2 name; name=$(basename "$seq")
+  local seq=$1 loss=$2 scale=$3 truth=$4 name; name=$(basename "$seq")
   local run="$OUT/runs/$name-$loss-$DEPTH" depth_set=()
-  # The truth, in the config's own parametrization: gt.yaml's ground_truth_transform params.
-  local truth; truth=$(awk '/^ground_truth_transform:/ {g=1} g && /params:/ {sub(/.*params: */, ""); print; exit}' "$seq/gt.yaml")
-  # The finest stage: the last scale of the config as resolved (its own list, or the default).
-  local scale; scale=$("$C3REG" register "$seq/config.yaml" --dry-run $SET | awk '/^ *stage [0-9]+: scale/ {s=$4} END {sub(/,$/, "", s); print s}')
   [ "$DEPTH" = true ] &&
     depth_set=(--set "depth_estimator={plugin: files, folder: $WORK/$name-true-depth, pattern: '%04d_depth.tiff'}")
   if ! "$C3REG" register "$seq/config.yaml" --out "$run" --overwrite --quiet --set threads=1 --set loss="$loss" \
@@ -74,19 +70,22 @@ if [ "$DEPTH" = true ]; then
   done
 fi
 
-for seq in "$@"; do for l in $LOSSES; do echo "$(realpath "$seq") $l"; done; done |
+# Per sequence, once: the truth in the config's own parametrization (gt.yaml's ground_truth_transform params), and
+# the finest stage's scale (the last of the config as resolved: its own list, or the default).
+for seq in "$@"; do
+  truth=$(awk '/^ground_truth_transform:/ {g=1} g && /params:/ {sub(/.*params: */, ""); gsub(/ /, ""); print; exit}' "$seq/gt.yaml")
+  scale=$("$C3REG" register "$seq/config.yaml" --dry-run $SET | awk '/^ *stage [0-9]+: scale/ {s=$4} END {sub(/,$/, "", s); print s}')
+  for l in $LOSSES; do echo "$(realpath "$seq") $l $scale $truth"; done
+done |
   xargs -P "$JOBS" -L 1 bash -c 'one_probe "$@"' _ > "$OUT/probes.unsorted"
 { echo "sequence,loss,depth,stage_scale,bias_rotation_deg,bias_mtre_mm,loss_at_truth,loss_at_end,wall_s,note"
   sort -t, -k2,2 -k1,1 "$OUT/probes.unsorted"; } > "$OUT/probes.csv"
 rm -f "$OUT/probes.unsorted"
 # Per loss: the median and largest bias, and how many probes walked 0.5 deg or 0.5 mm (the success criterion).
-awk -F, 'NR > 1 && $10 == "" { n[$2]++; r[$2, n[$2]] = $5; m[$2, n[$2]] = $6
+awk -F, "$AWK_MEDIAN"'NR > 1 && $10 == "" { n[$2]++; r[$2, n[$2]] = $5; m[$2, n[$2]] = $6
     if ($6 + 0 > mx[$2] + 0) mx[$2] = $6
     if ($5 >= 0.5 || $6 >= 0.5) bad[$2]++ }
   NR > 1 && $10 != "" { failed[$2]++ }
-  function median(l, a, c,   i, j, t, v) { for (i = 1; i <= c; i++) v[i] = a[l, i]
-    for (i = 1; i <= c; i++) for (j = i + 1; j <= c; j++) if (v[j] < v[i]) { t = v[i]; v[i] = v[j]; v[j] = t }
-    return c % 2 ? v[(c + 1) / 2] : (v[c / 2] + v[c / 2 + 1]) / 2 }
   END { printf "%-14s %6s %16s %18s %15s %14s %7s\n", "loss", "probes", "median_bias_deg", "median_bias_mtre_mm", "max_bias_mtre_mm", "walked_>=0.5", "failed"
     for (l in n) printf "%-14s %6d %16.4f %18.4f %15.4f %14d %7d\n", l, n[l], median(l, r, n[l]), median(l, m, n[l]), mx[l], bad[l], failed[l]
     for (l in failed) if (!(l in n)) printf "%-14s %6d %16s %18s %15s %14s %7d\n", l, 0, "-", "-", "-", "-", failed[l] }' "$OUT/probes.csv"

@@ -61,7 +61,7 @@ for m in $MESHES; do for t in $TRAJECTORIES; do for s in $SEEDS; do echo "$m $t 
 { echo "$header"; sort -t, -k1,1 -k2,2 -k3,3n "$OUT/runs.unsorted"; } > "$OUT/runs.csv"
 rm -f "$OUT/runs.unsorted"
 # Per group and overall: medians, success (< 0.5 deg and < 0.5 mm mTRE), 3σ coverage, failures named.
-awk -F, 'NR > 1 {
+awk -F, "$AWK_MEDIAN"'NR > 1 {
     g = $1 "/" $2; n[g]++; N++
     rot[g, n[g]] = $6; mtre[g, n[g]] = $8
     ok = ($13 != "failed" && $6 < 0.5 && $8 < 0.5); succ[g] += ok; S += ok
@@ -69,9 +69,6 @@ awk -F, 'NR > 1 {
     if (!ok) fail[++F] = sprintf("  %s seed %s: %s deg, %s mm mTRE (start %s deg, %s mm); verdict %s [%s]", g, $3, $6, $8, $4, $5, $13, $14)
     if ($13 == "converged" && ($8 + 0 > $5 + 0)) { silent[++W] = sprintf("  %s seed %s", g, $3) }
   }
-  function median(g, a, m,   i, j, t, v) { for (i = 1; i <= m; i++) v[i] = a[g, i]
-    for (i = 1; i <= m; i++) for (j = i + 1; j <= m; j++) if (v[j] < v[i]) { t = v[i]; v[i] = v[j]; v[j] = t }
-    return m % 2 ? v[(m + 1) / 2] : (v[m / 2] + v[m / 2 + 1]) / 2 }
   END {
     printf "%-22s %5s %14s %14s %10s %12s\n", "group", "runs", "median_deg", "median_mtre_mm", "success", "within_3sigma"
     for (g in n) printf "%-22s %5d %14.4f %14.4f %9.0f%% %11.0f%%\n", g, n[g], median(g, rot, n[g]), median(g, mtre, n[g]), 100 * succ[g] / n[g], 100 * cov[g] / n[g]
