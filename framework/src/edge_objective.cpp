@@ -144,7 +144,7 @@ double EdgeObjective::keyframe_cost(const Eigen::Isometry3d& T_model_camera, std
 }
 
 template <typename PoseOf>
-std::vector<double> EdgeObjective::mean_costs(std::size_t candidates, const PoseOf& pose) const {
+std::vector<double> EdgeObjective::pair_costs(std::size_t candidates, const PoseOf& pose) const {
   const std::size_t K = keyframes_.size();
   std::vector<double> costs(candidates * K, 0.0);
   const long pairs = static_cast<long>(candidates * K);
@@ -163,11 +163,18 @@ std::vector<double> EdgeObjective::mean_costs(std::size_t candidates, const Pose
       costs[p] = keyframe_cost(pose(i, k), k, &workspaces_[0]);
     }
   }
+  return costs;  // finite: keyframe_cost refuses a non-finite cost
+}
+
+template <typename PoseOf>
+std::vector<double> EdgeObjective::mean_costs(std::size_t candidates, const PoseOf& pose) const {
+  const std::size_t K = keyframes_.size();
+  const std::vector<double> costs = pair_costs(candidates, pose);
   std::vector<double> out(candidates);
   for (std::size_t i = 0; i < candidates; ++i) {
     double sum = 0;
     for (std::size_t k = 0; k < K; ++k) sum += costs[i * K + k];
-    out[i] = sum / static_cast<double>(K);  // finite: keyframe_cost refuses a non-finite cost
+    out[i] = sum / static_cast<double>(K);
   }
   return out;
 }
@@ -185,6 +192,13 @@ std::vector<double> EdgeObjective::evaluate_camera_poses(
   for (const auto& poses : T_model_camera)
     if (poses.size() != keyframes_.size()) fail("internal error: a candidate's camera poses differ in number from the keyframes");
   return mean_costs(T_model_camera.size(), [&](std::size_t i, std::size_t k) { return T_model_camera[i][k]; });
+}
+
+std::vector<double> EdgeObjective::keyframe_costs_at_camera_poses(
+    const std::vector<std::vector<Eigen::Isometry3d>>& T_model_camera) const {
+  for (const auto& poses : T_model_camera)
+    if (poses.size() != keyframes_.size()) fail("internal error: a candidate's camera poses differ in number from the keyframes");
+  return pair_costs(T_model_camera.size(), [&](std::size_t i, std::size_t k) { return T_model_camera[i][k]; });
 }
 
 double EdgeObjective::evaluate_transform(const Eigen::Isometry3d& T_world_model) const {

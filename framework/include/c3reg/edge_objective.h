@@ -75,6 +75,9 @@ class EdgeObjective {
   // The same loss with the keyframe cameras given per candidate: T_model_camera[i][k] is keyframe k's camera in
   // the model frame for candidate i (a search that also moves the cameras: hand-eye and time-offset refinement).
   std::vector<double> evaluate_camera_poses(const std::vector<std::vector<Eigen::Isometry3d>>& T_model_camera) const;
+  // Each (candidate, keyframe) pair's own loss, not averaged: element i·K + k is candidate i at keyframe k (the
+  // quality report's test of every frame against small moves of its own camera).
+  std::vector<double> keyframe_costs_at_camera_poses(const std::vector<std::vector<Eigen::Isometry3d>>& T_model_camera) const;
   // Each keyframe's loss at a transform (the quality report's per-frame scores); keyframes run in parallel.
   std::vector<double> keyframe_costs(const Eigen::Isometry3d& T_world_model) const;
   // Rendered features of keyframe k at a transform (for overlays and benchmarks).
@@ -107,7 +110,10 @@ class EdgeObjective {
   };
   double keyframe_cost(const Eigen::Isometry3d& T_model_camera, std::size_t k, Workspace* ws) const;
   std::string target_text(std::size_t k) const;  // "frame 40", or "keyframe 4 of 5" without frame numbers
-  // Mean over keyframes of each candidate, pose(i, k) giving candidate i's keyframe-k camera in the model frame.
+  // Every (candidate, keyframe) pair's loss, candidate-major, pose(i, k) giving candidate i's keyframe-k camera
+  // in the model frame; mean_costs averages each candidate's over the keyframes.
+  template <typename PoseOf>
+  std::vector<double> pair_costs(std::size_t candidates, const PoseOf& pose) const;
   template <typename PoseOf>
   std::vector<double> mean_costs(std::size_t candidates, const PoseOf& pose) const;
 
