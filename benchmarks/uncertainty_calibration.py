@@ -42,7 +42,8 @@ def load(c3reg, run, data_dir):
     u = result.get("uncertainty")
     if not u or not u.get("positive_definite"):
         return {"name": name, "errors": None}
-    c0 = result["config"]["quality"]["edge_error_px"]
+    # The c the run used: result.yaml records it beside sigma; older results only have the config's value.
+    c0 = result["uncertainty"].get("edge_error_px", result["config"]["quality"]["edge_error_px"])
     return {
         "name": name,
         "errors": [abs(float(fields["error_" + n])) for n in NAMES],

@@ -196,3 +196,22 @@ TEST_CASE("an empty config, and a mesh that is not a tube, are named as such", "
   CHECK_THAT(r.output, Contains(dir / "flat.obj: ") && Contains("does not look like a tube"));
   CHECK_FALSE(fs::exists(dir / "seq"));
 }
+
+TEST_CASE("quality.frame_loss: auto is gradient correlation for depth, the registration's loss for colour; a bad "
+          "name or a depth loss in the colour domain is an error naming the line",
+          "[bad_input][quality]") {
+  const auto resolved = [](const std::string& yaml) {
+    return c3reg::resolve_run_config(c3reg::Config::from_string(yaml, "seq.yaml", "."), c3reg_test::test_registry())
+        .quality.frame_loss;
+  };
+  CHECK(resolved("sequence: {mesh: m.obj}\nloss: {plugin: edge_product}\n") == "depth_gc");
+  CHECK(resolved("sequence: {mesh: m.obj}\nloss: {plugin: edge_ncc}\nregistration: {domain: colour}\n") == "edge_ncc");
+  CHECK(resolved("sequence: {mesh: m.obj}\nloss: {plugin: edge_product}\nquality: {frame_loss: edge_dice}\n") ==
+        "edge_dice");
+  const std::string unknown = run_config_error("sequence: {mesh: m.obj}\nquality:\n  frame_loss: depth_gcc\n");
+  CHECK_THAT(unknown, Contains("seq.yaml:3") && Contains("quality.frame_loss") && Contains("unknown loss 'depth_gcc'"));
+  const std::string colour = run_config_error(
+      "sequence: {mesh: m.obj}\nloss: {plugin: edge_product}\nregistration: {domain: colour}\nquality:\n"
+      "  frame_loss: depth_gc\n");
+  CHECK_THAT(colour, Contains("seq.yaml:5") && Contains("compares depth"));
+}

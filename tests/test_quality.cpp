@@ -14,6 +14,9 @@
 #include "c3reg/quality/verdict.h"
 #include "c3reg/transform.h"
 #include "c3reg/transform_file.h"
+#include "depth_losses.h"
+#include "edge_ncc_loss.h"
+#include "edge_product_loss.h"
 #include "test_fixture_sequence.h"
 
 using Catch::Matchers::Contains;
@@ -159,6 +162,21 @@ TEST_CASE("jackknife: a loss with no curvature along one parameter is not at a m
   CHECK(std::isinf(u.sigma[5]));
 }
 
+TEST_CASE("uncertainty: the edge error is the config's, else the loss's calibrated one, else the default",
+          "[quality]") {
+  const c3reg::DepthGcLoss gc(100);
+  const c3reg::EdgeProductLoss product;
+  const c3reg::EdgeNccLoss ncc;  // not calibrated
+  CHECK(c3reg::choose_edge_error_px(0.35, gc, "depth_gc").px == 0.35);
+  CHECK(c3reg::choose_edge_error_px(0.35, gc, "depth_gc").from == "config");
+  CHECK(c3reg::choose_edge_error_px(0, gc, "depth_gc").px == gc.calibrated_edge_error_px());
+  CHECK(c3reg::choose_edge_error_px(0, gc, "depth_gc").from == "loss 'depth_gc' (calibrated)");
+  CHECK(c3reg::choose_edge_error_px(0, product, "edge_product").px == 0.2);
+  CHECK(ncc.calibrated_edge_error_px() == 0);
+  CHECK(c3reg::choose_edge_error_px(0, ncc, "edge_ncc").px == c3reg::kDefaultEdgeErrorPx);
+  CHECK_THAT(c3reg::choose_edge_error_px(0, ncc, "edge_ncc").from, Contains("not calibrated"));
+}
+
 TEST_CASE("verdict: converged only when nothing is wrong, and each problem is named", "[quality]") {
   c3reg::RegistrationSettings reg;
   c3reg::QualitySettings q;
@@ -249,6 +267,10 @@ TEST_CASE("register: result.yaml carries a verdict, an uncertainty and per-frame
   const std::string status = result["verdict"]["status"].as<std::string>();
   CHECK((status == "converged" || status == "check"));
   REQUIRE(result["uncertainty"]["positive_definite"].as<bool>());
+  // The synthetic config registers with gradient correlation, whose calibrated edge error the uncertainty uses.
+  CHECK(result["config"]["loss"]["plugin"].as<std::string>() == "depth_gc");
+  CHECK(result["uncertainty"]["edge_error_px"].as<double>() == 0.1);
+  CHECK(result["uncertainty"]["edge_error_from"].as<std::string>() == "loss 'depth_gc' (calibrated)");
   for (const char* key : {"alpha_deg", "beta_deg", "gamma_deg", "tx_mm", "ty_mm", "tz_mm"}) {
     const double s = result["uncertainty"]["sigma"][key].as<double>();
     CHECK(s > 0);

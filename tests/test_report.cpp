@@ -339,13 +339,17 @@ TEST_CASE("report: frame_scores.csv with an infinite loss (a frame that rendered
           "[report]") {
   c3reg_test::TempDir out("report_inf");
   const std::string path = out / "frame_scores.csv";
-  c3reg_test::write_file(path, "frame,loss,is_keyframe,suspect\n0,0.5,1,0\n1,inf,0,1\n2,nan,0,1\n");
+  const std::string header = std::string(c3reg::kFrameScoresHeader) + "\n";
+  c3reg_test::write_file(path, header + "0,0.5,1,0,0,0,0,0,0,0,0\n1,inf,0,1,0,0,0,2,0,0,0.5\n2,nan,0,1,0,0,0,0,0,-2,0.25\n");
   const c3reg::FrameScores s = c3reg::report::read_frame_scores_csv(path);
   REQUIRE(s.loss.size() == 3);
   CHECK(s.loss[0] == 0.5);
   CHECK(std::isinf(s.loss[1]));
   CHECK(std::isnan(s.loss[2]));
   CHECK(s.suspect[1]);
-  c3reg_test::write_file(path, "frame,loss,is_keyframe,suspect\n0,zero,1,0\n");
-  CHECK_THROWS_WITH(c3reg::report::read_frame_scores_csv(path), Contains(":2: value 2 of 4 ('zero') is not a number"));
+  CHECK(s.own_minimum[1].shift[3] == 2);
+  CHECK(s.own_minimum[2].shift[5] == -2);
+  CHECK(s.own_minimum[1].drop == 0.5);
+  c3reg_test::write_file(path, header + "0,zero,1,0,0,0,0,0,0,0,0\n");
+  CHECK_THROWS_WITH(c3reg::report::read_frame_scores_csv(path), Contains(":2: value 2 of 11 ('zero') is not a number"));
 }

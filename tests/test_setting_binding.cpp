@@ -66,8 +66,8 @@ TEST_CASE("the framework's sections give the documented defaults, in the schema 
   // The values are README's and the template's (configs/templates/register.yaml).
   CHECK(c3reg::EdgeSettings{}.sigma_px == 3.0);
   CHECK(schema_default("edges", "sigma_px") == "3");
-  CHECK(c3reg::QualitySettings{}.edge_error_px == 0.2);
-  CHECK(schema_default("quality", "edge_error_px") == "0.2");
+  CHECK(c3reg::QualitySettings{}.edge_error_px == 0);  // 0: the loss's own calibrated value
+  CHECK(schema_default("quality", "edge_error_px") == "0");
   CHECK(c3reg::KeyframeSettings{}.K == 5);
   CHECK(schema_default("keyframes", "K") == "5");
   CHECK(schema_default("registration", "pivot") == "cameras");

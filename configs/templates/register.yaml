@@ -53,10 +53,15 @@ quality:                       # the quality report in result.yaml (README: "The
   uncertainty: true            # per-parameter sigma at the result
   uncertainty_tiles: 4         # jackknife blocks: 4 x 4 tiles per keyframe
   uncertainty_step: 0.5        # curvature step, as a fraction of the last stage's bounds
-  edge_error_px: 0.2           # the resolution term: a systematic edge error of this many finest-stage pixels
-  frame_scores: true           # the loss of every frame at the result (frame_scores.csv, .png)
+  edge_error_px: 0             # the resolution term: a systematic edge error of this many finest-stage pixels;
+                               # 0 = the loss's calibrated value (edge_product 0.2, depth_gc 0.1; others 0.2)
+  frame_scores: true           # every frame scored at the result (frame_scores.csv, .png)
+  frame_loss: auto             # auto = depth_gc in the depth domain (whose per-frame minimum stays at the truth),
+                               # the registration's loss in the colour domain; or a loss's name
   frame_scale: 0.25
   frame_stride: 1
+  frame_tolerance_deg: 0.5     # a frame is suspect when its own loss would turn its camera by more than this,
+  frame_tolerance_mm: 0.5      # or shift it by more than this (frame_scores.csv has each frame's shifts)
   max_rotation_3sigma_deg: 0.5 # the verdict calls a parameter weakly constrained above these
   max_translation_3sigma_mm: 0.5
   min_stage_image_px: 48       # the verdict names a stage image smaller than this on its short side

@@ -317,7 +317,7 @@ Eigen::Isometry3d run_registration(const RunConfig& run, const Registry& registr
     us.tiles = run.quality.uncertainty_tiles;
     us.step = stages.back().half_range * run.quality.uncertainty_step;
     us.threads = run.threads;
-    us.edge_error_px = run.quality.edge_error_px;
+    us.edge_error = choose_edge_error_px(run.quality.edge_error_px, *in.loss, run.loss.name);
     uncertainty = std::make_unique<UncertaintyEstimate>(estimate_uncertainty(*last_objective, *last_camera, T_current, us));
   }
   std::unique_ptr<FrameScores> frame_scores;
@@ -328,10 +328,13 @@ Eigen::Isometry3d run_registration(const RunConfig& run, const Registry& registr
       frames.push_back(f);
       frame_poses.push_back(camera_pose_from_robot(cameras.hand_eye, in.pose_log->at(cameras.frame_time_s(f))));
     }
+    ObjectiveLabels frame_labels = objective_labels(run);
+    frame_labels.loss = run.quality.frame_loss;
     frame_scores = std::make_unique<FrameScores>(score_frames(
-        *in.renderer, *in.loss, in.camera, in.mask, run.edges, in.domain, run.quality.frame_scale, frames, keyframes,
-        frame_poses, [&](int f) { return frame_target_image(run, in, f); }, T_current, run.threads,
-        objective_labels(run)));
+        *in.renderer, in.frame_loss ? *in.frame_loss : *in.loss, in.camera, in.mask, run.edges, in.domain,
+        {run.quality.frame_scale, run.quality.frame_tolerance_deg, run.quality.frame_tolerance_mm}, frames, keyframes,
+        frame_poses, [&](int f) { return frame_target_image(run, in, f); }, T_current, run.threads, frame_labels));
+    frame_scores->loss_name = run.quality.frame_loss;
   }
   std::vector<StageOutcome> outcomes;
   for (std::size_t i = 0; i < stages.size(); ++i)
@@ -443,7 +446,7 @@ Eigen::Isometry3d run_registration(const RunConfig& run, const Registry& registr
     AtomicFile scores_file(join_path(staged.path(), "frame_scores.csv"));
     scores_file.write(frame_scores_csv(*frame_scores));
     scores_file.commit();
-    write_image(join_path(staged.path(), "frame_scores.png"), frame_scores_chart(*frame_scores, run.loss.name));
+    write_image(join_path(staged.path(), "frame_scores.png"), frame_scores_chart(*frame_scores, frame_scores->loss_name));
   }
 
   if (run.registration.write_overlays && last_objective) {

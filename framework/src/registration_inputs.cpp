@@ -19,6 +19,10 @@ RegistrationInputs load_registration_inputs(const RunConfig& run, const Registry
   in.renderer = registry.create<Renderer>(run.renderer.name, run.renderer.params);
   in.depth_estimator = registry.create<DepthEstimator>(run.depth_estimator.name, run.depth_estimator.params);
   in.loss = registry.create<Loss>(run.loss.name, run.loss.params);
+  // The frame scores' own loss (resolve_run_config named it), with its declared defaults.
+  if (run.quality.frame_scores && run.quality.frame_loss != run.loss.name)
+    in.frame_loss = registry.create<Loss>(run.quality.frame_loss,
+                                          default_params(registry.require(ComponentKind::Loss, run.quality.frame_loss)));
   const int W = in.camera->width_px(), H = in.camera->height_px();
 
   // Every input is read and checked before the first render.

@@ -148,11 +148,19 @@ const SettingBindings<QualitySettings>& quality_bindings() {
                   "finite-difference step of the curvature, as a fraction of the last stage's bounds"),
       bind_double(&QualitySettings::edge_error_px, "edge_error_px", 0, 100, "px",
                   "the uncertainty's resolution term: a systematic misplacement of every rendered edge by this "
-                  "much at the finest stage (what no spread within the data shows)"),
+                  "much at the finest stage (what no spread within the data shows); 0: the loss's own calibrated "
+                  "value (depth_gc 0.1, edge_product 0.2), or 0.2 for a loss that has none"),
       bind_bool(&QualitySettings::frame_scores, "frame_scores",
                 "score the alignment of every frame of the video, not only the keyframes"),
       bind_double(&QualitySettings::frame_scale, "frame_scale", 0.01, 1, "", "image scale of the per-frame scores"),
       bind_int(&QualitySettings::frame_stride, "frame_stride", 1, 100000, "score every n-th frame"),
+      bind_string(&QualitySettings::frame_loss, "frame_loss",
+                  "the loss the frames are scored with: auto (depth_gc in the depth domain, the registration's "
+                  "loss in the colour domain) or a loss's name"),
+      bind_double(&QualitySettings::frame_tolerance_deg, "frame_tolerance_deg", 1e-3, 90, "deg",
+                  "a frame is suspect when its own loss would turn its camera by more than this"),
+      bind_double(&QualitySettings::frame_tolerance_mm, "frame_tolerance_mm", 1e-3, 1e3, "mm",
+                  "a frame is suspect when its own loss would shift its camera by more than this"),
       bind_double(&QualitySettings::max_rotation_3sigma_deg, "max_rotation_3sigma_deg", 0, 180, "deg",
                   "the verdict calls a rotation weakly constrained when 3σ exceeds this"),
       bind_double(&QualitySettings::max_translation_3sigma_mm, "max_translation_3sigma_mm", 0, 1e4, "mm",
@@ -363,6 +371,23 @@ RunConfig resolve_run_config(Config config, const Registry& registry) {
     fail(config.where("registration.domain", config.root()["registration"]["domain"]) + ": loss '" + run.loss.name +
          "' compares depth, which registration.domain 'colour' does not have; choose an edge loss (edge_product, "
          "edge_ncc, edge_l1, edge_l2, edge_dice) or domain 'depth'");
+  {
+    const YAML::Node quality = config.root()["quality"];
+    const YAML::Node node = quality.IsMap() ? quality["frame_loss"] : YAML::Node();
+    std::string& name = run.quality.frame_loss;
+    if (name == "auto") {
+      name = run.registration.domain == "colour" || !registry.find(ComponentKind::Loss, "depth_gc") ? run.loss.name
+                                                                                                   : "depth_gc";
+    } else {
+      if (!registry.find(ComponentKind::Loss, name))
+        fail(config.where("quality.frame_loss", node) + ": quality.frame_loss: unknown loss '" + name +
+             "'; expected auto or one of the loaded losses (c3reg plugins lists them)");
+      const auto frame_loss = registry.create<Loss>(name, default_params(*registry.find(ComponentKind::Loss, name)));
+      if (run.registration.domain == "colour" && ((frame_loss->needs() | frame_loss->target_needs()) & kNeedDepth))
+        fail(config.where("quality.frame_loss", node) + ": quality.frame_loss: loss '" + name +
+             "' compares depth, which registration.domain 'colour' does not have; use an edge loss or auto");
+    }
+  }
   const YAML::Node optimizer = config.root()["optimizer"];
   const std::size_t n_stages = run.registration.scales.size();
   // A list of one is one optimizer for all stages, as a mapping is.

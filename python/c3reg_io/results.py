@@ -157,8 +157,18 @@ def read_generations(path):
     return read_csv_columns(path, GENERATIONS_COLUMNS)
 
 
+FRAME_SHIFT_COLUMNS = ("shift_alpha", "shift_beta", "shift_gamma", "shift_tx", "shift_ty", "shift_tz")
+
+
 def read_frame_scores(path):
-    """frame_scores.csv -> dict: frame (int), loss (float, lower is better), is_keyframe and suspect (bool)."""
+    """frame_scores.csv -> dict: frame (int), loss (float, lower is better), is_keyframe and suspect (bool), and,
+    in files that have them, shift (N x 6: where each frame's own loss puts its camera along alpha, beta, gamma,
+    tx, ty, tz, in tolerances, clamped to +-2) and own_drop (how far its lowest probe falls below its loss, as a
+    fraction of its steepest rise; suspect above 0.1)."""
     columns = read_csv_columns(path, ("frame", "loss", "is_keyframe", "suspect"))
-    return {"frame": columns["frame"].astype(np.int64), "loss": columns["loss"],
-            "is_keyframe": columns["is_keyframe"] != 0, "suspect": columns["suspect"] != 0}
+    out = {"frame": columns["frame"].astype(np.int64), "loss": columns["loss"],
+           "is_keyframe": columns["is_keyframe"] != 0, "suspect": columns["suspect"] != 0}
+    if all(c in columns for c in FRAME_SHIFT_COLUMNS + ("own_drop",)):
+        out["shift"] = np.stack([columns[c] for c in FRAME_SHIFT_COLUMNS], axis=1)
+        out["own_drop"] = columns["own_drop"]
+    return out

@@ -56,6 +56,12 @@ class Loss : public Component {
   }
   // The cost without a prepared target (tests, one-off comparisons). Thread-safe.
   virtual double cost(const KeyframeFeatures& rendered, const KeyframeFeatures& target) const = 0;
+  // The quality report's resolution term for this loss, in finest-stage px (quality.edge_error_px, when a config
+  // leaves it at 0): the systematic edge misplacement at which the reported σ covers the truth on synthetic runs
+  // with known truth. Losses differ by several times (docs/results.md, "Calibrating the uncertainty"), so one
+  // value for all leaves σ loose for some or tight for others. 0: not calibrated, and the framework's
+  // conservative kDefaultEdgeErrorPx applies.
+  virtual double calibrated_edge_error_px() const { return 0; }
 };
 
 }  // namespace c3reg

@@ -26,6 +26,7 @@ struct RegistrationInputs {
   std::shared_ptr<const CameraModel> camera;  // at full resolution
   std::unique_ptr<Renderer> renderer;         // with the mesh set
   std::unique_ptr<Loss> loss;
+  std::unique_ptr<Loss> frame_loss;  // quality.frame_loss when it is another loss than the registration's; else null
   std::unique_ptr<DepthEstimator> depth_estimator;
   std::unique_ptr<PoseLog> pose_log;
   std::unique_ptr<FrameSource> frames;  // checked against the camera's size

@@ -71,10 +71,16 @@ struct QualitySettings {
   bool uncertainty = true;
   int uncertainty_tiles = 4;      // jackknife blocks per keyframe: tiles × tiles
   double uncertainty_step = 0.5;  // curvature step, fraction of the last stage's bounds
-  double edge_error_px = 0.2;     // the resolution term's systematic edge error (docs/results.md, "Calibrating the uncertainty")
+  double edge_error_px = 0;       // the resolution term's systematic edge error; 0: the loss's calibrated value (docs/results.md, "Calibrating the uncertainty")
   bool frame_scores = true;
   double frame_scale = 0.25;
   int frame_stride = 1;
+  double frame_tolerance_deg = 0.5, frame_tolerance_mm = 0.5;  // FrameScoreSettings
+  // The loss the frames are scored with; "auto" is resolved when the config is read (resolve_run_config): depth_gc
+  // in the depth domain, whose own minimum stays at a well-aligned frame's pose, and the registration's loss in the
+  // colour domain. The edge product's per-frame minimum lies off the truth along the viewing axis and the roll, so
+  // it flagged 16-60 % of the frames of well-registered runs (docs/results.md).
+  std::string frame_loss = "auto";
   double max_rotation_3sigma_deg = 0.5, max_translation_3sigma_mm = 0.5;
   int min_stage_image_px = 48;
 };

@@ -43,6 +43,12 @@ SettingBinding<S> bind_bool(bool S::*member, const std::string& key, std::string
 }
 
 template <class S>
+SettingBinding<S> bind_string(std::string S::*member, const std::string& key, std::string doc) {
+  return {ParamSpec::String(key, S{}.*member, std::move(doc)),
+          [member, key](const Params& p, S* s) { s->*member = p.get_string(key); }};
+}
+
+template <class S>
 SettingBinding<S> bind_choice(std::string S::*member, const std::string& key, std::vector<std::string> choices,
                               std::string doc) {
   return {ParamSpec::Choice(key, S{}.*member, std::move(choices), std::move(doc)),

@@ -45,6 +45,8 @@ YAML::Node uncertainty_yaml(const UncertaintyEstimate& u, const Mesh& mesh) {
   n["sigma_keyframes"] = per_parameter(u.covariance_keyframes.diagonal().cwiseSqrt());
   n["keyframe_dof"] = u.keyframe_dof;
   n["sigma_resolution"] = per_parameter(u.covariance_resolution.diagonal().cwiseSqrt());
+  n["edge_error_px"] = u.edge_error.px;  // the resolution term's c (quality.edge_error_px, or the loss's own)
+  n["edge_error_from"] = u.edge_error.from;
   n["roll_sigma_deg"] = u.roll_sigma_rad * 180 / M_PI;
   n["vertex_sigma_mm"] = vertex_displacement_sigma_mm(mesh, u.pivot_model_mm, u.covariance);
   n["newton_step"] = per_parameter(u.newton_step);
@@ -60,9 +62,12 @@ YAML::Node frame_scores_yaml(const FrameScores& s) {
   n["file"] = "frame_scores.csv";
   n["frames"] = static_cast<long>(s.frames.size());
   n["scale"] = s.scale;
+  n["loss"] = s.loss_name;
   n["median_loss"] = s.median;
   n["mad_loss"] = s.mad;
   n["keyframe_max_loss"] = s.keyframe_max;
+  n["tolerance_deg"] = s.tolerance_deg;
+  n["tolerance_mm"] = s.tolerance_mm;
   n["suspect_frames"] = s.suspect_count();
   return n;
 }

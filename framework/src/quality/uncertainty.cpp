@@ -67,6 +67,13 @@ std::vector<cv::Mat> tile_removed_masks(const cv::Mat& valid, int tiles) {
 
 }  // namespace
 
+EdgeErrorChoice choose_edge_error_px(double configured_px, const Loss& loss, const std::string& loss_name) {
+  if (configured_px > 0) return {configured_px, "config"};
+  const double calibrated = loss.calibrated_edge_error_px();
+  if (calibrated > 0) return {calibrated, "loss '" + loss_name + "' (calibrated)"};
+  return {kDefaultEdgeErrorPx, "default (loss '" + loss_name + "' is not calibrated)"};
+}
+
 std::vector<TransformParams> uncertainty_stencil(const TransformParams& h) { return make_stencil(h).points; }
 
 Eigen::MatrixXd edge_information(const EdgeObjective& objective, const CameraModel& camera,
@@ -148,6 +155,7 @@ UncertaintyEstimate estimate_uncertainty(const EdgeObjective& objective, const C
   const auto& keyframes = objective.keyframes();
   const std::size_t K = keyframes.size();
   UncertaintyEstimate out;
+  out.edge_error = settings.edge_error;
   // The registration's own pivot (its last stage's), so σ and evaluate's per-parameter errors share one
   // parametrization with the search.
   out.pivot_model_mm = objective.pivot_model_mm();
@@ -185,7 +193,7 @@ UncertaintyEstimate estimate_uncertainty(const EdgeObjective& objective, const C
   jackknife_from_losses(full, tile, settings.step, &out);
   if (!out.positive_definite) return out;
   out.covariance_resolution =
-      resolution_covariance(objective, camera, T_result, out.pivot_model_mm, settings.edge_error_px);
+      resolution_covariance(objective, camera, T_result, out.pivot_model_mm, settings.edge_error.px);
   out.covariance += out.covariance_resolution;
   out.sigma = out.covariance.diagonal().cwiseSqrt();
 

@@ -75,7 +75,10 @@ Verdict judge_registration(const std::vector<StageOutcome>& stages, const Uncert
     if (frame_scores->suspect_count() > shown) list += ", ...";
     add("suspect_frames", std::to_string(frame_scores->suspect_count()) + " of " +
                               std::to_string(frame_scores->frames.size()) +
-                              " frames align much worse than the keyframes (frames " + list + "; frame_scores.csv)");
+                              " frames' own loss would move their camera by more than " +
+                              number_text(frame_scores->tolerance_deg) + " deg or " +
+                              number_text(frame_scores->tolerance_mm) + " mm (frames " + list +
+                              "; shifts in frame_scores.csv): their pose or their target disagrees with the model");
   }
   v.status = v.findings.empty() ? "converged" : "check";
   return v;

@@ -290,16 +290,29 @@ void frame_scores_section(HtmlWriter* page, const YAML::Node& result, const std:
     page->note("No frame_scores.csv in the folder (quality.frame_scores was off).");
     return;
   }
-  if (fs_node)
-    page->table({"frames", "scale", "median loss", "MAD", "worst keyframe loss", "suspect frames"},
-                {{scalar_text(fs_node["frames"]), number_cell(fs_node["scale"], file, "frame_scores.scale"),
+  // Results written before the scores had their own loss and tolerances show the registration's loss, and "-".
+  const std::string scored_with = fs_node && fs_node["loss"] ? scalar_text(fs_node["loss"]) : loss_name;
+  if (fs_node) {
+    auto tolerance = [&](const char* key, const char* unit) {
+      return fs_node[key] ? number_cell(fs_node[key], file, std::string("frame_scores.") + key) + " " + unit
+                          : std::string("-");
+    };
+    page->table({"frames", "scale", "scored with", "median loss", "MAD", "worst keyframe loss", "tolerance",
+                 "suspect frames"},
+                {{scalar_text(fs_node["frames"]), number_cell(fs_node["scale"], file, "frame_scores.scale"), scored_with,
                   number_cell(fs_node["median_loss"], file, "frame_scores.median_loss", 5),
                   number_cell(fs_node["mad_loss"], file, "frame_scores.mad_loss", 5),
                   number_cell(fs_node["keyframe_max_loss"], file, "frame_scores.keyframe_max_loss", 5),
+                  tolerance("tolerance_deg", "deg") + ", " + tolerance("tolerance_mm", "mm"),
                   scalar_text(fs_node["suspect_frames"])}});
+    page->note("A frame is suspect when its own loss, with its camera turned or shifted by twice the tolerance "
+               "along any of its six axes, falls below its loss at the registered pose by more than a tenth of "
+               "its steepest rise: its own minimum lies beyond the tolerance. frame_scores.csv has each frame's "
+               "shifts (in tolerances) and that drop.");
+  }
   // The registration drew this plot; a folder without it gets it drawn from the CSV.
   const std::string png = join_path(dir, "frame_scores.png");
-  page->image(path_exists(png) ? read_image(png) : frame_scores_chart(*scores, loss_name), "frame scores");
+  page->image(path_exists(png) ? read_image(png) : frame_scores_chart(*scores, scored_with), "frame scores");
 }
 
 }  // namespace

@@ -68,13 +68,16 @@ std::vector<GenerationRow> read_generations_csv(const std::string& path) {
 
 FrameScores read_frame_scores_csv(const std::string& path) {
   FrameScores s;
-  read_csv(path, "frame scores table", "frame,loss,is_keyframe,suspect", 4,
-           [&](int line, const std::vector<double>& v) {
-             s.frames.push_back(whole(v[0], path, line, "frame"));
-             s.loss.push_back(v[1]);
-             s.is_keyframe.push_back(whole(v[2], path, line, "is_keyframe") != 0);
-             s.suspect.push_back(whole(v[3], path, line, "suspect") != 0);
-           });
+  read_csv(path, "frame scores table", kFrameScoresHeader, 11, [&](int line, const std::vector<double>& v) {
+    s.frames.push_back(whole(v[0], path, line, "frame"));
+    s.loss.push_back(v[1]);
+    s.is_keyframe.push_back(whole(v[2], path, line, "is_keyframe") != 0);
+    s.suspect.push_back(whole(v[3], path, line, "suspect") != 0);
+    FrameOwnMinimum m;
+    for (int a = 0; a < 6; ++a) m.shift[a] = v[4 + a];
+    m.drop = v[10];
+    s.own_minimum.push_back(m);
+  });
   return s;
 }
 

@@ -68,6 +68,9 @@ class DepthGcLoss final : public DepthLossBase {
       "NCC(dD_r/dy, dD_t/dy)) / 2 with 3x3 Sobel derivatives, over valid pixels whose 3x3 neighbourhood is valid; "
       "in [0, 2]; no hit reads as no_hit_depth_mm";
   explicit DepthGcLoss(double no_hit_depth_mm) : DepthLossBase("depth_gc", no_hit_depth_mm) {}
+  // Measured on 24 synthetic runs with GAN-like depth (CT colons and a phantom): every truth within 2.5σ, and
+  // the verdict's 3σ under 0.5 deg and 0.5 mm in 23 of them; at 0.2 px, 16 of 24 successes read "check".
+  double calibrated_edge_error_px() const override { return 0.1; }
 
  protected:
   double compare(const cv::Mat& r, const cv::Mat& t, const cv::Mat& vr, const cv::Mat& vt) const override;

@@ -31,11 +31,22 @@ namespace c3reg {
 
 using Matrix6d = Eigen::Matrix<double, 6, 6>;
 
+// The resolution term's edge error when neither the config nor the loss names one: the value calibrated for the
+// paper's edge product (docs/results.md, "Calibrating the uncertainty"), conservative for the losses measured.
+constexpr double kDefaultEdgeErrorPx = 0.2;
+
+struct EdgeErrorChoice {
+  double px = kDefaultEdgeErrorPx;
+  std::string from;  // "config", "loss 'NAME' (calibrated)" or "default (loss 'NAME' is not calibrated)"
+};
+// quality.edge_error_px when it is set (> 0), else the loss's calibrated value, else kDefaultEdgeErrorPx.
+EdgeErrorChoice choose_edge_error_px(double configured_px, const Loss& loss, const std::string& loss_name);
+
 struct UncertaintySettings {
   int tiles = 4;                             // per side of each keyframe image: tiles² blocks per keyframe
   // The resolution term: the registration is taken to misplace the rendered edges by this many pixels of its
   // finest stage, all in the same way (a systematic error, which no spread within the data can show).
-  double edge_error_px = 0.2;
+  EdgeErrorChoice edge_error;
   TransformParams step = TransformParams::Constant(0.01);  // central-difference step per parameter (rad, mm)
   int threads = 1;
 };
@@ -56,6 +67,7 @@ struct UncertaintyEstimate {
   int blocks = 0;                          // jackknife blocks with valid pixels
   long evaluations = 0;                    // keyframe renders spent
   double loss_at_result = 0;
+  EdgeErrorChoice edge_error;              // the resolution term's c, and where it came from
 };
 
 // camera: the objective's own (at its scale), for the resolution term's projections.
