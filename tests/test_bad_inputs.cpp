@@ -206,6 +206,14 @@ TEST_CASE("quality.frame_loss: auto is gradient correlation for depth, the regis
   };
   CHECK(resolved("sequence: {mesh: m.obj}\nloss: {plugin: edge_product}\n") == "depth_gc");
   CHECK(resolved("sequence: {mesh: m.obj}\nloss: {plugin: edge_ncc}\nregistration: {domain: colour}\n") == "edge_ncc");
+  // That fallback's per-frame test is unmeasured: the frames are scored, but the verdict does not judge by them.
+  CHECK_FALSE(c3reg::resolve_run_config(c3reg::Config::from_string("sequence: {mesh: m.obj}\nloss: {plugin: edge_ncc}\n"
+                                                                   "registration: {domain: colour}\n", "seq.yaml", "."),
+                                        c3reg_test::test_registry())
+                  .quality.frame_loss_in_verdict);
+  CHECK(c3reg::resolve_run_config(c3reg::Config::from_string("sequence: {mesh: m.obj}\n", "seq.yaml", "."),
+                                  c3reg_test::test_registry())
+            .quality.frame_loss_in_verdict);
   CHECK(resolved("sequence: {mesh: m.obj}\nloss: {plugin: edge_product}\nquality: {frame_loss: edge_dice}\n") ==
         "edge_dice");
   const std::string unknown = run_config_error("sequence: {mesh: m.obj}\nquality:\n  frame_loss: depth_gcc\n");

@@ -59,12 +59,21 @@ TEST_CASE("frame scores: a flat axis's rounding is not a preferred move, a falli
   costs[12] = costs[0] + 1e-4;
   c3reg::FrameOwnMinimum m = c3reg::frame_own_minimum(costs.data(), c3reg::kFrameDropFraction);
   CHECK(!m.beyond[5]);
+  CHECK(m.shift[5] == 0);  // flat but for its staircase: no shift to report
+  CHECK(m.drop == Approx(1e-4));
   // The same axis falling by a quarter of the steepest rise, with no convexity: the frame wants to move along it.
   costs[11] = costs[0] - 0.25;
   costs[12] = costs[0] - 0.25;
   m = c3reg::frame_own_minimum(costs.data(), c3reg::kFrameDropFraction);
   CHECK(m.beyond[5]);
-  CHECK(std::abs(m.shift[5]) == 2);
+  CHECK(m.shift[5] == 2);  // both sides equally low: the + side is named
+  // A frame whose loss rises nowhere holds no evidence, whatever its rounding.
+  std::array<double, c3reg::kFrameProbeCount> flat{};
+  flat.fill(0.5);
+  flat[3] = 0.5 - 1e-12;
+  m = c3reg::frame_own_minimum(flat.data(), c3reg::kFrameDropFraction);
+  CHECK(m.drop == 0);
+  for (int i = 0; i < 6; ++i) CHECK((!m.beyond[i] && m.shift[i] == 0));
 }
 
 TEST_CASE("frame scores: frames whose pose is off by more than the tolerance are suspect, and only they",
@@ -111,9 +120,11 @@ TEST_CASE("frame scores: frames whose pose is off by more than the tolerance are
     CHECK(s.own_minimum[3].shift[3] < -1);
     CHECK(s.own_minimum[4].shift[3] < -1);
   }
-  SECTION("two poses turned by 1.5 deg: those two") {
+  SECTION("two poses turned by 1.5 deg: those two, their own minimum turned back") {
     const c3reg::FrameScores s = score(Eigen::Vector3d::Zero(), 1.5);
     for (int f = 0; f < 8; ++f) CHECK(s.suspect[f] == (f == 3 || f == 4));
+    CHECK(s.own_minimum[3].shift[1] < -1);  // turned by +1.5 deg about the camera's y axis (beta)
+    CHECK(s.own_minimum[4].shift[1] < -1);
   }
   SECTION("two poses 0.2 mm off, within the tolerance: no frame is suspect") {
     const c3reg::FrameScores s = score(Eigen::Vector3d(0.2, -0.1, 0), 0);

@@ -171,7 +171,7 @@ TEST_CASE("uncertainty: the edge error is the config's, else the loss's calibrat
   CHECK(c3reg::choose_edge_error_px(0.35, gc, "depth_gc").from == "config");
   CHECK(c3reg::choose_edge_error_px(0, gc, "depth_gc").px == gc.calibrated_edge_error_px());
   CHECK(c3reg::choose_edge_error_px(0, gc, "depth_gc").from == "loss 'depth_gc' (calibrated)");
-  CHECK(c3reg::choose_edge_error_px(0, product, "edge_product").px == 0.2);
+  CHECK(c3reg::choose_edge_error_px(0, product, "edge_product").from == "loss 'edge_product' (calibrated)");
   CHECK(ncc.calibrated_edge_error_px() == 0);
   CHECK(c3reg::choose_edge_error_px(0, ncc, "edge_ncc").px == c3reg::kDefaultEdgeErrorPx);
   CHECK_THAT(c3reg::choose_edge_error_px(0, ncc, "edge_ncc").from, Contains("not calibrated"));
@@ -219,6 +219,19 @@ TEST_CASE("verdict: converged only when nothing is wrong, and each problem is na
   v = c3reg::judge_registration({good}, &saddle, nullptr, 0.9, 0.5, reg, q);
   REQUIRE(v.findings.size() == 1);
   CHECK(v.findings[0].kind == "not_at_minimum");
+
+  // Suspect frames are named with their tolerance, unless their loss's per-frame test is not one to judge by.
+  c3reg::FrameScores frames;
+  frames.frames = {0, 1, 2};
+  frames.suspect = {false, true, false};
+  frames.tolerance_deg = frames.tolerance_mm = 0.5;
+  v = c3reg::judge_registration({good}, &u, &frames, 0.9, 0.5, reg, q);
+  REQUIRE(v.findings.size() == 1);
+  CHECK(v.findings[0].kind == "suspect_frames");
+  CHECK_THAT(v.findings[0].text, Contains("1 of 3 frames") && Contains("more than 0.5 deg or 0.5 mm") &&
+                                     Contains("frames 1;"));
+  frames.in_verdict = false;
+  CHECK(c3reg::judge_registration({good}, &u, &frames, 0.9, 0.5, reg, q).status == "converged");
 }
 
 TEST_CASE("synth: the start is perturbed about the centre of the seen region, recorded in gt.yaml", "[quality][synth]") {

@@ -350,6 +350,11 @@ TEST_CASE("report: frame_scores.csv with an infinite loss (a frame that rendered
   CHECK(s.own_minimum[1].shift[3] == 2);
   CHECK(s.own_minimum[2].shift[5] == -2);
   CHECK(s.own_minimum[1].drop == 0.5);
+  // A result written before the per-frame probes is read too, without them.
+  c3reg_test::write_file(path, "frame,loss,is_keyframe,suspect\n0,0.5,1,0\n1,0.7,0,1\n");
+  const c3reg::FrameScores old = c3reg::report::read_frame_scores_csv(path);
+  CHECK(old.suspect == std::vector<bool>{false, true});
+  CHECK(old.own_minimum.empty());
   c3reg_test::write_file(path, header + "0,zero,1,0,0,0,0,0,0,0,0\n");
   CHECK_THROWS_WITH(c3reg::report::read_frame_scores_csv(path), Contains(":2: value 2 of 11 ('zero') is not a number"));
 }

@@ -335,6 +335,7 @@ Eigen::Isometry3d run_registration(const RunConfig& run, const Registry& registr
         {run.quality.frame_scale, run.quality.frame_tolerance_deg, run.quality.frame_tolerance_mm}, frames, keyframes,
         frame_poses, [&](int f) { return frame_target_image(run, in, f); }, T_current, run.threads, frame_labels));
     frame_scores->loss_name = run.quality.frame_loss;
+    frame_scores->in_verdict = run.quality.frame_loss_in_verdict;
   }
   std::vector<StageOutcome> outcomes;
   for (std::size_t i = 0; i < stages.size(); ++i)

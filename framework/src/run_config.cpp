@@ -376,13 +376,20 @@ RunConfig resolve_run_config(Config config, const Registry& registry) {
     const YAML::Node node = quality.IsMap() ? quality["frame_loss"] : YAML::Node();
     std::string& name = run.quality.frame_loss;
     if (name == "auto") {
-      name = run.registration.domain == "colour" || !registry.find(ComponentKind::Loss, "depth_gc") ? run.loss.name
-                                                                                                   : "depth_gc";
+      const bool gc = run.registration.domain != "colour" && registry.find(ComponentKind::Loss, "depth_gc");
+      name = gc ? "depth_gc" : run.loss.name;
+      run.quality.frame_loss_in_verdict = gc || name == "depth_gc";
     } else {
       if (!registry.find(ComponentKind::Loss, name))
         fail(config.where("quality.frame_loss", node) + ": quality.frame_loss: unknown loss '" + name +
              "'; expected auto or one of the loaded losses (c3reg plugins lists them)");
-      const auto frame_loss = registry.create<Loss>(name, default_params(*registry.find(ComponentKind::Loss, name)));
+      std::unique_ptr<Loss> frame_loss;
+      try {
+        frame_loss = registry.create<Loss>(name, default_params(*registry.find(ComponentKind::Loss, name)));
+      } catch (const Error& e) {
+        fail(config.where("quality.frame_loss", node) + ": quality.frame_loss: loss '" + name +
+             "' cannot be made with its defaults (the frames' loss takes no parameters): " + e.what());
+      }
       if (run.registration.domain == "colour" && ((frame_loss->needs() | frame_loss->target_needs()) & kNeedDepth))
         fail(config.where("quality.frame_loss", node) + ": quality.frame_loss: loss '" + name +
              "' compares depth, which registration.domain 'colour' does not have; use an edge loss or auto");

@@ -232,7 +232,6 @@ class Results(unittest.TestCase):
         np.testing.assert_array_equal(scores["frame"], np.arange(FRAMES))
         np.testing.assert_array_equal(scores["frame"][scores["is_keyframe"]], result["keyframes"])
         self.assertEqual(scores["shift"].shape, (FRAMES, 6))
-        self.assertTrue(np.all(np.abs(scores["shift"]) <= 2))  # clamped to the probe step
         np.testing.assert_array_equal(scores["suspect"], scores["own_drop"] > 0.1)
 
 

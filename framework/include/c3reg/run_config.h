@@ -81,6 +81,9 @@ struct QualitySettings {
   // colour domain. The edge product's per-frame minimum lies off the truth along the viewing axis and the roll, so
   // it flagged 16-60 % of the frames of well-registered runs (docs/results.md).
   std::string frame_loss = "auto";
+  // Not a key: false when "auto" had to fall back to the registration's loss (the colour domain, or no depth_gc
+  // loaded), whose per-frame test is unmeasured; the frames are still scored, but the verdict leaves them out.
+  bool frame_loss_in_verdict = true;
   double max_rotation_3sigma_deg = 0.5, max_translation_3sigma_mm = 0.5;
   int min_stage_image_px = 48;
 };

@@ -36,21 +36,22 @@ FrameOwnMinimum frame_own_minimum(const double* costs, double drop_fraction) {
     rise = std::max(rise, costs[c] - L0);
     lowest = std::min(lowest, costs[c]);
   }
-  // No probe above the result and one below: the frame's loss falls every way it is moved.
-  m.drop = rise > 0 ? (L0 - lowest) / rise : lowest < L0 ? std::numeric_limits<double>::infinity() : 0;
+  // A frame whose loss rises nowhere (it sees nothing the probes change) holds no evidence either way.
+  if (!(rise > 0)) return m;
+  m.drop = (L0 - lowest) / rise;
   for (int i = 0; i < 6; ++i) {
     const double Lp = costs[1 + 2 * i], Lm = costs[2 + 2 * i];
-    const double curvature = Lp + Lm - 2 * L0;  // of the parabola through the three, in units of the probe step
-    double vertex;                               // in probe steps
-    if (curvature > 0) vertex = std::clamp((Lm - Lp) / (2 * curvature), -1.0, 1.0);
-    else if (std::min(Lp, Lm) < L0) vertex = Lp <= Lm ? 1.0 : -1.0;  // not convex: the lower side, a step or more
-    else vertex = 0;                                                 // flat
-    // The probe step is twice the tolerance, so the shift in tolerances is twice the vertex in steps.
-    m.shift[i] = 2 * vertex;
     // A probe lower than the result means the frame's own minimum lies past half a step, the tolerance (for a
     // parabola, and a non-convex axis is past it anyway). The drop must also stand out against the frame's
     // steepest rise: on an axis the frame hardly constrains, the loss's pixel staircase alone dips below it.
-    if (L0 - std::min(Lp, Lm) > drop_fraction * rise) m.beyond[i] = true;
+    m.beyond[i] = L0 - std::min(Lp, Lm) > drop_fraction * rise;
+    const double curvature = Lp + Lm - 2 * L0;  // of the parabola through the three, in units of the probe step
+    double vertex = 0;                           // in probe steps
+    if (curvature > 0) vertex = std::clamp((Lm - Lp) / (2 * curvature), -1.0, 1.0);
+    else if (m.beyond[i]) vertex = Lp <= Lm ? 1.0 : -1.0;  // not convex, and falling: the lower side, a step or more
+    // (not convex and not falling by more than the staircase: flat, no shift to report)
+    // The probe step is twice the tolerance, so the shift in tolerances is twice the vertex in steps.
+    m.shift[i] = 2 * vertex;
   }
   return m;
 }

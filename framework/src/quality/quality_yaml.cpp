@@ -69,6 +69,10 @@ YAML::Node frame_scores_yaml(const FrameScores& s) {
   n["tolerance_deg"] = s.tolerance_deg;
   n["tolerance_mm"] = s.tolerance_mm;
   n["suspect_frames"] = s.suspect_count();
+  if (!s.in_verdict)
+    n["in_verdict"] = "no: scored with the registration's loss '" + s.loss_name +
+                      "', whose per-frame test is unmeasured (the edge product's flagged 16-60 % of exact frames; "
+                      "docs/results.md); set quality.frame_loss to judge them";
   return n;
 }
 

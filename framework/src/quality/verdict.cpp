@@ -67,7 +67,7 @@ Verdict judge_registration(const std::vector<StageOutcome>& stages, const Uncert
                                  " standard deviations from the result: the last stage stopped before reaching it");
     }
   }
-  if (frame_scores && frame_scores->suspect_count() > 0) {
+  if (frame_scores && frame_scores->in_verdict && frame_scores->suspect_count() > 0) {
     std::string list;
     int shown = 0;
     for (std::size_t i = 0; i < frame_scores->frames.size() && shown < 8; ++i)

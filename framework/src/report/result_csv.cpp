@@ -67,17 +67,28 @@ std::vector<GenerationRow> read_generations_csv(const std::string& path) {
 }
 
 FrameScores read_frame_scores_csv(const std::string& path) {
+  // Results written before the per-frame probes have only the first four columns; a report still reads them.
+  constexpr const char* kBeforeProbes = "frame,loss,is_keyframe,suspect";
+  std::string first;
+  {
+    std::ifstream in(path);
+    std::getline(in, first);
+    if (!first.empty() && first.back() == '\r') first.pop_back();
+  }
+  const bool probes = first != kBeforeProbes;
   FrameScores s;
-  read_csv(path, "frame scores table", kFrameScoresHeader, 11, [&](int line, const std::vector<double>& v) {
-    s.frames.push_back(whole(v[0], path, line, "frame"));
-    s.loss.push_back(v[1]);
-    s.is_keyframe.push_back(whole(v[2], path, line, "is_keyframe") != 0);
-    s.suspect.push_back(whole(v[3], path, line, "suspect") != 0);
-    FrameOwnMinimum m;
-    for (int a = 0; a < 6; ++a) m.shift[a] = v[4 + a];
-    m.drop = v[10];
-    s.own_minimum.push_back(m);
-  });
+  read_csv(path, "frame scores table", probes ? kFrameScoresHeader : kBeforeProbes, probes ? 11 : 4,
+           [&](int line, const std::vector<double>& v) {
+             s.frames.push_back(whole(v[0], path, line, "frame"));
+             s.loss.push_back(v[1]);
+             s.is_keyframe.push_back(whole(v[2], path, line, "is_keyframe") != 0);
+             s.suspect.push_back(whole(v[3], path, line, "suspect") != 0);
+             if (!probes) return;
+             FrameOwnMinimum m;
+             for (int a = 0; a < 6; ++a) m.shift[a] = v[4 + a];
+             m.drop = v[10];
+             s.own_minimum.push_back(m);
+           });
   return s;
 }
 

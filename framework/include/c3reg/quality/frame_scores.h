@@ -1,4 +1,4 @@
-// An alignment score for every frame of the video, not only the keyframes: the registration's loss between the
+// An alignment score for every frame of the video, not only the keyframes: a loss (quality.frame_loss) between the
 // frame's target (depth from the depth estimator, or the grey frame) and the mesh rendered at the frame's camera
 // pose under the registered transform, and where that frame's loss alone would put its camera. A frame whose own
 // loss would move its camera beyond a tolerance is one whose ground truth should not be trusted: the pose log is
@@ -38,11 +38,14 @@ constexpr double kFrameDropFraction = 0.1;
 
 struct FrameOwnMinimum {
   // Per axis of the frame's camera (alpha, beta, gamma, tx, ty, tz): the minimum of the parabola through the
-  // result and its two probes, in tolerances, clamped to ±2 (the probe step; beyond it the probes cannot tell).
+  // result and its two probes, in tolerances, clamped to ±2 (the probe step; beyond it the probes cannot tell);
+  // ±2 also for a non-convex axis that falls, 0 for one that is flat. Descriptive: a |shift| past 1 on an axis the
+  // frame hardly constrains is not evidence; `beyond` and `drop` decide.
   std::array<double, 6> shift{};
   std::array<bool, 6> beyond{};  // the frame's own minimum lies beyond the tolerance along this axis
   // How far the lowest probe falls below the result, as a fraction of the steepest rise over the probes (0 when
-  // no probe is lower): the frame's evidence that its camera belongs elsewhere.
+  // no probe is lower, or none rises): the frame's evidence that its camera belongs elsewhere. Some axis is
+  // beyond exactly when drop > kFrameDropFraction.
   double drop = 0;
 };
 // costs: the kFrameProbeCount losses of one frame, in the order above.
@@ -63,6 +66,7 @@ struct FrameScores {
   double median = 0, mad = 0, keyframe_max = 0;  // of the loss, to describe it; suspect does not read them
   double scale = 0, tolerance_deg = 0, tolerance_mm = 0;
   std::string loss_name;  // the loss the frames were scored with (quality.frame_loss, resolved)
+  bool in_verdict = true;  // see QualitySettings::frame_loss_in_verdict
   int suspect_count() const;
 };
 
