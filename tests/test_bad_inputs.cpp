@@ -197,7 +197,7 @@ TEST_CASE("an empty config, and a mesh that is not a tube, are named as such", "
   CHECK_FALSE(fs::exists(dir / "seq"));
 }
 
-TEST_CASE("quality.frame_loss: auto is gradient correlation for depth, the registration's loss for colour; a bad "
+TEST_CASE("quality.frame_loss: auto is gradient correlation for depth, the registration's loss for colour, and a bad "
           "name or a depth loss in the colour domain is an error naming the line",
           "[bad_input][quality]") {
   const auto resolved = [](const std::string& yaml) {
