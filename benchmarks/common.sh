@@ -15,6 +15,10 @@ bench_header() {
   echo "== machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'), $(date -u +%Y-%m-%dT%H:%M:%SZ)"
   echo "== c3reg: $("$C3REG" --version)"
 }
+# The value of the first unindented "KEY: value" line on stdin (c3reg evaluate's output, result.yaml's top-level
+# scalars; a stage's own wall_time_s is indented). Exported, for the runs that xargs starts in subshells.
+key_value() { awk -v k="$1: " 'index($0, k) == 1 {print $2; exit}'; }
+export -f key_value
 # An awk function the summaries share: median(g, a, n) of a[g, 1] .. a[g, n] (an insertion sort: a few runs per group).
 # Prepend it to an awk program: awk "$AWK_MEDIAN"' ...'.
 AWK_MEDIAN='function median(g, a, n,   i, j, t, v) { for (i = 1; i <= n; i++) v[i] = a[g, i]

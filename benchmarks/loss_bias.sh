@@ -49,11 +49,11 @@ one_probe() {
     echo "$name,$loss,$DEPTH,$scale,,,,,,failed: register exited non-zero (see $run.log)"; return 0
   fi
   local e; e=$("$C3REG" evaluate "$run/result.yaml" --gt "$seq/gt.yaml")
-  val() { echo "$e" | awk -v k="$1:" '$1 == k {print $2}'; }
+  val() { key_value "$1" <<< "$e"; }
   local at_truth at_end wall
-  at_truth=$(awk '/^loss_initial:/ {print $2}' "$run/result.yaml")
-  at_end=$(awk '/^loss_final:/ {print $2}' "$run/result.yaml")
-  wall=$(awk '/^wall_time_s:/ {printf "%.1f", $2}' "$run/result.yaml")
+  at_truth=$(key_value loss_initial < "$run/result.yaml")
+  at_end=$(key_value loss_final < "$run/result.yaml")
+  wall=$(printf "%.1f" "$(key_value wall_time_s < "$run/result.yaml")")
   echo "$name,$loss,$DEPTH,$scale,$(val rotation_error_deg),$(val mtre_mean_mm),$at_truth,$at_end,$wall,"
 }
 export -f one_probe

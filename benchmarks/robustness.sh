@@ -44,11 +44,11 @@ one_run() {
     echo "$mesh,$traj,$seed,,,,,,,,,,failed,register exited non-zero (see $run.log)"; return 0
   fi
   local e; e=$("$C3REG" evaluate "$run/result.yaml" --gt "$seq/gt.yaml" --initial)
-  val() { echo "$e" | awk -v k="$1:" '$1 == k {print $2}'; }
+  val() { key_value "$1" <<< "$e"; }
   local status findings wall
   status=$(awk '/^verdict:/ {v=1} v && /status:/ {print $2; exit}' "$run/result.yaml")
   findings=$(grep -o 'kind: [a-z_]*' "$run/result.yaml" | awk '{printf "%s%s", (n++ ? " " : ""), $2}')
-  wall=$(awk '/^wall_time_s:/ {printf "%.1f", $2}' "$run/result.yaml")
+  wall=$(printf "%.1f" "$(key_value wall_time_s < "$run/result.yaml")")
   echo "$mesh,$traj,$seed,$(val initial_rotation_error_deg),$(val initial_mtre_mean_mm),$(val rotation_error_deg),$(val translation_error_mm),$(val mtre_mean_mm),$(val mtre_max_mm),$(val max_error_in_sigma),$(val within_3_sigma),$wall,$status,$findings"
 }
 export -f one_run

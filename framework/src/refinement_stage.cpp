@@ -162,7 +162,7 @@ CameraRefinementResult refine_cameras(const RunConfig& run, const Registry& regi
   out.sigma = JointParams::Zero();
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(F);
   const bool definite = out.edge_pixels > 0 && eigen.eigenvalues().minCoeff() > 1e-12 * eigen.eigenvalues().maxCoeff();
-  const double c = choose_edge_error_px(run.quality.edge_error_px, *in.loss, run.loss.name).px;
+  const double c = in.edge_error.px;
   for (int j = 0; j < n; ++j)
     out.sigma[index[static_cast<std::size_t>(j)]] = definite ? c * std::sqrt(F.inverse()(j, j)) : kInf;
   out.applied = model.apply(out.best);

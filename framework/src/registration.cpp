@@ -317,7 +317,7 @@ Eigen::Isometry3d run_registration(const RunConfig& run, const Registry& registr
     us.tiles = run.quality.uncertainty_tiles;
     us.step = stages.back().half_range * run.quality.uncertainty_step;
     us.threads = run.threads;
-    us.edge_error = choose_edge_error_px(run.quality.edge_error_px, *in.loss, run.loss.name);
+    us.edge_error = in.edge_error;
     uncertainty = std::make_unique<UncertaintyEstimate>(estimate_uncertainty(*last_objective, *last_camera, T_current, us));
   }
   std::unique_ptr<FrameScores> frame_scores;

@@ -19,6 +19,7 @@ RegistrationInputs load_registration_inputs(const RunConfig& run, const Registry
   in.renderer = registry.create<Renderer>(run.renderer.name, run.renderer.params);
   in.depth_estimator = registry.create<DepthEstimator>(run.depth_estimator.name, run.depth_estimator.params);
   in.loss = registry.create<Loss>(run.loss.name, run.loss.params);
+  in.edge_error = choose_edge_error_px(run.quality.edge_error_px, *in.loss, run.loss.name);
   // The frame scores' own loss (resolve_run_config named it), with its declared defaults.
   if (run.quality.frame_scores && run.quality.frame_loss != run.loss.name)
     in.frame_loss = registry.create<Loss>(run.quality.frame_loss,

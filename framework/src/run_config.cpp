@@ -366,8 +366,11 @@ RunConfig resolve_run_config(Config config, const Registry& registry) {
   component(ComponentKind::DepthEstimator, "depth_estimator", config.root()["depth_estimator"], "files",
             &run.depth_estimator);
   component(ComponentKind::Loss, "loss", config.root()["loss"], "edge_product", &run.loss);
-  const auto loss = registry.create<Loss>(run.loss.name, run.loss.params);
-  if (run.registration.domain == "colour" && ((loss->needs() | loss->target_needs()) & kNeedDepth))
+  // The colour domain has no depth for a loss to read; the objective refuses such a loss too, but only once the
+  // data are loaded.
+  const auto reads_depth = [](const Loss& l) { return ((l.needs() | l.target_needs()) & kNeedDepth) != 0; };
+  const bool colour = run.registration.domain == "colour";
+  if (colour && reads_depth(*registry.create<Loss>(run.loss.name, run.loss.params)))
     fail(config.where("registration.domain", config.root()["registration"]["domain"]) + ": loss '" + run.loss.name +
          "' compares depth, which registration.domain 'colour' does not have; choose an edge loss (edge_product, "
          "edge_ncc, edge_l1, edge_l2, edge_dice) or domain 'depth'");
@@ -376,21 +379,22 @@ RunConfig resolve_run_config(Config config, const Registry& registry) {
     const YAML::Node node = quality.IsMap() ? quality["frame_loss"] : YAML::Node();
     std::string& name = run.quality.frame_loss;
     if (name == "auto") {
-      const bool gc = run.registration.domain != "colour" && registry.find(ComponentKind::Loss, "depth_gc");
+      const bool gc = !colour && registry.find(ComponentKind::Loss, "depth_gc");
       name = gc ? "depth_gc" : run.loss.name;
-      run.quality.frame_loss_in_verdict = gc || name == "depth_gc";
+      run.quality.frame_loss_in_verdict = gc;
     } else {
-      if (!registry.find(ComponentKind::Loss, name))
+      const ComponentInfo* info = registry.find(ComponentKind::Loss, name);
+      if (!info)
         fail(config.where("quality.frame_loss", node) + ": quality.frame_loss: unknown loss '" + name +
              "'; expected auto or one of the loaded losses (c3reg plugins lists them)");
       std::unique_ptr<Loss> frame_loss;
       try {
-        frame_loss = registry.create<Loss>(name, default_params(*registry.find(ComponentKind::Loss, name)));
+        frame_loss = registry.create<Loss>(name, default_params(*info));
       } catch (const Error& e) {
         fail(config.where("quality.frame_loss", node) + ": quality.frame_loss: loss '" + name +
              "' cannot be made with its defaults (the frames' loss takes no parameters): " + e.what());
       }
-      if (run.registration.domain == "colour" && ((frame_loss->needs() | frame_loss->target_needs()) & kNeedDepth))
+      if (colour && reads_depth(*frame_loss))
         fail(config.where("quality.frame_loss", node) + ": quality.frame_loss: loss '" + name +
              "' compares depth, which registration.domain 'colour' does not have; use an edge loss or auto");
     }

@@ -16,6 +16,7 @@
 #include "c3reg/loss.h"
 #include "c3reg/mesh.h"
 #include "c3reg/pose_log.h"
+#include "c3reg/quality/uncertainty.h"
 #include "c3reg/renderer.h"
 #include "c3reg/run_config.h"
 
@@ -27,6 +28,7 @@ struct RegistrationInputs {
   std::unique_ptr<Renderer> renderer;         // with the mesh set
   std::unique_ptr<Loss> loss;
   std::unique_ptr<Loss> frame_loss;  // quality.frame_loss when it is another loss than the registration's; else null
+  EdgeErrorChoice edge_error;        // the uncertainty's resolution term: quality.edge_error_px or the loss's own
   std::unique_ptr<DepthEstimator> depth_estimator;
   std::unique_ptr<PoseLog> pose_log;
   std::unique_ptr<FrameSource> frames;  // checked against the camera's size

@@ -1,6 +1,7 @@
 // generations.csv and frame_scores.csv, read back for the report, and the convergence chart (see the header).
 #include "c3reg/report/result_csv.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -14,17 +15,25 @@ namespace c3reg::report {
 
 namespace {
 
-// Lines of a CSV with the header `header` (its first line, checked), each with `count` numbers.
-void read_csv(const std::string& path, const std::string& kind, const std::string& header, int count,
-              const std::function<void(int, const std::vector<double>&)>& on_row) {
+// Lines of a CSV whose first line is one of `headers` (checked), each with as many numbers as that header has
+// columns. Returns which header the file has: a file of an older layout is read as that layout.
+std::size_t read_csv(const std::string& path, const std::string& kind, const std::vector<std::string>& headers,
+                     const std::function<void(int, const std::vector<double>&)>& on_row) {
+  std::string first;
   {
     std::ifstream in(path);
     if (!in) throw Error("cannot open the " + kind + " " + path);
-    std::string first;
     std::getline(in, first);
     if (!first.empty() && first.back() == '\r') first.pop_back();
-    if (first != header) throw Error(path + ":1: expected the header '" + header + "', found '" + first + "'");
   }
+  const auto found = std::find(headers.begin(), headers.end(), first);
+  if (found == headers.end()) {
+    std::string expected = "'" + headers.front() + "'";
+    for (std::size_t i = 1; i < headers.size(); ++i) expected += " (or, older, '" + headers[i] + "')";
+    throw Error(path + ":1: expected the header " + expected + ", found '" + first + "'");
+  }
+  const std::string& header = *found;
+  const int count = 1 + static_cast<int>(std::count(header.begin(), header.end(), ','));
   // Rows are parsed here rather than by read_number_lines, which refuses inf and nan: a candidate that rendered no
   // edges scores inf, and frame_scores.csv writes it so (its frame is the one the report must show as suspect).
   read_number_lines(path, kind, count, header, on_row, [&](int line, const std::vector<std::string>& tokens) {
@@ -39,6 +48,7 @@ void read_csv(const std::string& path, const std::string& kind, const std::strin
     on_row(line, values);
     return true;
   });
+  return static_cast<std::size_t>(found - headers.begin());
 }
 
 int whole(double v, const std::string& path, int line, const char* what) {
@@ -53,7 +63,7 @@ std::vector<GenerationRow> read_generations_csv(const std::string& path) {
   const std::string header = "stage,generation,evaluations,best_loss,mean_loss,sigma,d_alpha_rad,d_beta_rad,"
                              "d_gamma_rad,d_tx_mm,d_ty_mm,d_tz_mm";
   std::vector<GenerationRow> rows;
-  read_csv(path, "generations table", header, 12, [&](int line, const std::vector<double>& v) {
+  read_csv(path, "generations table", {header}, [&](int line, const std::vector<double>& v) {
     GenerationRow r;
     r.stage = whole(v[0], path, line, "stage");
     r.generation = whole(v[1], path, line, "generation");
@@ -68,22 +78,14 @@ std::vector<GenerationRow> read_generations_csv(const std::string& path) {
 
 FrameScores read_frame_scores_csv(const std::string& path) {
   // Results written before the per-frame probes have only the first four columns; a report still reads them.
-  constexpr const char* kBeforeProbes = "frame,loss,is_keyframe,suspect";
-  std::string first;
-  {
-    std::ifstream in(path);
-    std::getline(in, first);
-    if (!first.empty() && first.back() == '\r') first.pop_back();
-  }
-  const bool probes = first != kBeforeProbes;
   FrameScores s;
-  read_csv(path, "frame scores table", probes ? kFrameScoresHeader : kBeforeProbes, probes ? 11 : 4,
+  read_csv(path, "frame scores table", {kFrameScoresHeader, "frame,loss,is_keyframe,suspect"},
            [&](int line, const std::vector<double>& v) {
              s.frames.push_back(whole(v[0], path, line, "frame"));
              s.loss.push_back(v[1]);
              s.is_keyframe.push_back(whole(v[2], path, line, "is_keyframe") != 0);
              s.suspect.push_back(whole(v[3], path, line, "suspect") != 0);
-             if (!probes) return;
+             if (v.size() == 4) return;
              FrameOwnMinimum m;
              for (int a = 0; a < 6; ++a) m.shift[a] = v[4 + a];
              m.drop = v[10];
