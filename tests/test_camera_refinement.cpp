@@ -221,6 +221,10 @@ TEST_CASE("register: refine=model+handeye+time_offset reports the refined X and 
   REQUIRE(r);
   CHECK(r["keyframes"].size() == 6);
   CHECK(r["loss_after"].as<double>() <= r["loss_before"].as<double>());
+  // Its σ used the edge error the model-only uncertainty used, and says where that came from.
+  REQUIRE(result["uncertainty"]["edge_error_px"]);
+  CHECK(r["edge_error_px"].as<double>() == result["uncertainty"]["edge_error_px"].as<double>());
+  CHECK(r["edge_error_from"].as<std::string>() == result["uncertainty"]["edge_error_from"].as<std::string>());
   // One second of travel along the lumen: some of X cannot be seen, and what can be has a finite σ.
   int searched = 0;
   for (int i = 0; i < c3reg::kJointParams; ++i) {

@@ -162,7 +162,8 @@ CameraRefinementResult refine_cameras(const RunConfig& run, const Registry& regi
   out.sigma = JointParams::Zero();
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(F);
   const bool definite = out.edge_pixels > 0 && eigen.eigenvalues().minCoeff() > 1e-12 * eigen.eigenvalues().maxCoeff();
-  const double c = in.edge_error.px;
+  out.edge_error = in.edge_error;
+  const double c = out.edge_error.px;
   for (int j = 0; j < n; ++j)
     out.sigma[index[static_cast<std::size_t>(j)]] = definite ? c * std::sqrt(F.inverse()(j, j)) : kInf;
   out.applied = model.apply(out.best);
@@ -217,6 +218,8 @@ YAML::Node refinement_yaml(const CameraRefinementResult& r, const SequenceSettin
   n["not_observable"] = fixed;
   n["observability_lever_mm"] = r.lever_mm;
   n["edge_pixels"] = r.edge_pixels;
+  n["edge_error_px"] = r.edge_error.px;  // as the model-only uncertainty records it
+  n["edge_error_from"] = r.edge_error.from;
   return n;
 }
 

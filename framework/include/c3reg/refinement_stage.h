@@ -34,6 +34,7 @@ struct CameraRefinementResult {
   double loss_before = 0, loss_after = 0;        // mean keyframe loss at the model-only result and after
   OptimizerResult result;
   long edge_pixels = 0;
+  EdgeErrorChoice edge_error;                    // the c of sigma's resolution term, and where it came from
   double lever_mm = 0;                           // the observability test's rotation-to-translation scale
   double wall_time_s = 0;
 };
