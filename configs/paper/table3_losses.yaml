@@ -2,8 +2,8 @@
 # same 10 synthetic sequences of 200 frames, same seeds and same perturbed starts, K = 5.
 #   c3reg sweep configs/paper/table3_losses.yaml --out results/table3 --data results/sequences
 #   c3reg sweep configs/paper/table3_losses.yaml --quick --out results/table3-quick     (minutes; what the tests run)
-# Sequences are made on first use (c3reg synth set makes the same ones) at half resolution (675 x 540), which,
-# with the schedule below, keeps the three paper sweeps near 4 hours on 2 cores.
+# Sequences are made on first use (c3reg synth set makes the same ones) at half resolution (675 x 540), the
+# paper's 1350 x 1080 halved to fit 2 cores; docs/results.md gives the measured time of a run and of the sweeps.
 name: table3_losses
 description: >-
   Table 3 of Bobrow et al. 2023: depth-domain losses (L1, L2, NCC, GC of rendered against target depth) and
@@ -14,16 +14,13 @@ sequences:
 set:
   keyframes.K: 5
   registration.write_overlays: false
-  # The pipeline of `c3reg synth`'s config (the paper's CMA-ES, 100 samples, sigma 0.1, at 1/8 scale; smaller
-  # CMA-ES stages at 1/4 and 1/2 about its result), with the later stages capped at 25 generations to shorten a
-  # run; docs/results.md ("How long it takes") has the measured wall times and the estimate for the full sweeps.
-  registration.scales: [0.125, 0.25, 0.5]
-  optimizer: [{plugin: cmaes, population: 100, sigma0: 0.1, tol_sigma: 0.01},
-              {plugin: cmaes, population: 24, sigma0: 0.3, tol_sigma: 0.005, max_generations: 25},
-              {plugin: cmaes, population: 12, sigma0: 0.3, tol_sigma: 0.005, max_generations: 25}]
+  # No registration schedule here: each run uses the one `c3reg synth` wrote for its sequence, with stage
+  # scales matched to the image width (169, 338 and 675 px wide for these 675-px sequences; docs/results.md,
+  # "Scales, pivot and shrink"), so the sweep changes only what it ablates.
 axes:
   loss: [depth_l1, depth_l2, depth_ncc, depth_gc, edge_l1, edge_l2, edge_dice, edge_ncc, edge_product]
-seeds: [1]
+# Three registration seeds per sequence, as issue 12's protocol asks: one seed proves nothing.
+seeds: [1, 2, 3]
 plots:
   - {type: bar, x: loss, title: "Table 3: error per loss", log_y: true}
 reference:
@@ -40,6 +37,7 @@ reference:
     edge_product: [0.159, 0.321]
 # --quick: one small sequence, and a cheaper search; it checks that every row runs, not what the paper measured.
 quick:
+  seeds: [1]
   sequences:
     synth: {count: 1, frames: 30, scale: 0.2}
   set:

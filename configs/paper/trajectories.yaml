@@ -11,16 +11,13 @@ set:
   keyframes.K: 5
   loss: edge_product
   registration.write_overlays: false
-  # The pipeline of `c3reg synth`'s config (the paper's CMA-ES, 100 samples, sigma 0.1, at 1/8 scale; smaller
-  # CMA-ES stages at 1/4 and 1/2 about its result), with the later stages capped at 25 generations to shorten a
-  # run; docs/results.md ("How long it takes") has the measured wall times and the estimate for the full sweeps.
-  registration.scales: [0.125, 0.25, 0.5]
-  optimizer: [{plugin: cmaes, population: 100, sigma0: 0.1, tol_sigma: 0.01},
-              {plugin: cmaes, population: 24, sigma0: 0.3, tol_sigma: 0.005, max_generations: 25},
-              {plugin: cmaes, population: 12, sigma0: 0.3, tol_sigma: 0.005, max_generations: 25}]
+  # No registration schedule here: each run uses the one `c3reg synth` wrote for its sequence, with stage
+  # scales matched to the image width (169, 338 and 675 px wide for these 675-px sequences; docs/results.md,
+  # "Scales, pivot and shrink"), so the sweep changes only what it ablates.
 axes:
   synth.trajectory: [simple, moderate, complex]
-seeds: [1]
+# Three registration seeds per sequence, as issue 12's protocol asks: one seed proves nothing.
+seeds: [1, 2, 3]
 plots:
   - {type: bar, x: synth.trajectory, title: "Error per trajectory type"}
 reference:
@@ -30,6 +27,7 @@ reference:
     moderate: [0.063, 0.070]
     complex: [0.070, 0.089]
 quick:
+  seeds: [1]
   sequences:
     synth: {count: 1, frames: 30, scale: 0.2}
   set:
