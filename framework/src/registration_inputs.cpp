@@ -48,11 +48,12 @@ RegistrationInputs load_registration_inputs(const RunConfig& run, const Registry
 }
 
 cv::Mat frame_target_image(const RunConfig& run, const RegistrationInputs& inputs, int frame, cv::Mat* rgb) {
-  return frame_target_image(run, *inputs.camera, *inputs.depth_estimator, inputs.domain, *inputs.frames, frame, rgb);
+  return frame_target_image(run, *inputs.camera, *inputs.depth_estimator, inputs.domain, *inputs.frames, inputs.mask,
+                            frame, rgb);
 }
 
 KeyframeInput keyframe_input(const SequenceSettings& sequence, const CameraModel& camera, FrameSource& frames,
-                             int frame) {
+                             const cv::Mat& mask, int frame) {
   KeyframeInput kf;
   kf.frame_index = frame;
   kf.rgb_path = frames.frame_name(frame);
@@ -60,12 +61,13 @@ KeyframeInput keyframe_input(const SequenceSettings& sequence, const CameraModel
   kf.height_px = camera.height_px();
   kf.rgb = frames.read(frame);
   kf.sequence_dir = sequence.dir;
+  kf.mask = mask;
   return kf;
 }
 
 cv::Mat frame_target_image(const RunConfig& run, const CameraModel& camera, const DepthEstimator& estimator,
-                           FeatureDomain domain, FrameSource& frames, int frame, cv::Mat* rgb) {
-  const KeyframeInput kf = keyframe_input(run.sequence, camera, frames, frame);
+                           FeatureDomain domain, FrameSource& frames, const cv::Mat& mask, int frame, cv::Mat* rgb) {
+  const KeyframeInput kf = keyframe_input(run.sequence, camera, frames, mask, frame);
   if (rgb) *rgb = kf.rgb;
   if (domain == FeatureDomain::Colour) {
     // Video is gamma-encoded; the edges are taken of linear intensity, as the render's (sRGB's 2.2).

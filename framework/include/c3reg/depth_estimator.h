@@ -14,6 +14,7 @@ struct KeyframeInput {
   cv::Mat rgb;                // CV_8UC3 (BGR, OpenCV's order), already checked against the camera's size
   std::string sequence_dir;   // folder of the sequence config, for estimators that read files beside it
   int width_px = 0, height_px = 0;  // the camera's size
+  cv::Mat mask;               // CV_8U of the camera's size, 0 outside the scope's image (empty: no mask)
 };
 
 class DepthEstimator : public Component {

@@ -25,7 +25,8 @@ class Node;
 
 // Bump when any public interface, struct layout or registry type changes. 2: Renderer::render_occlusion.
 // 3: Loss::target_needs, Loss::prepare and the prepared Loss::cost. 4: Loss::calibrated_edge_error_px.
-#define C3REG_PLUGIN_ABI_VERSION 4u
+// 5: KeyframeInput::mask.
+#define C3REG_PLUGIN_ABI_VERSION 5u
 // Bump when something is added compatibly; a plugin may be built against an older API than the loader's.
 #define C3REG_PLUGIN_API_VERSION 1u
 

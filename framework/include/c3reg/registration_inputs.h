@@ -49,11 +49,13 @@ RegistrationInputs load_registration_inputs(const RunConfig& run, const Registry
 // (colour domain) the grey frame, linear in [0, 1]. *rgb (if given) receives the frame.
 cv::Mat frame_target_image(const RunConfig& run, const RegistrationInputs& inputs, int frame, cv::Mat* rgb = nullptr);
 // The same for jobs without RegistrationInputs (c3reg align).
+// mask: the scope mask at full size (load_sequence_mask; empty = none), handed to the depth estimator.
 cv::Mat frame_target_image(const RunConfig& run, const CameraModel& camera, const DepthEstimator& estimator,
-                           FeatureDomain domain, FrameSource& frames, int frame, cv::Mat* rgb = nullptr);
-// What a depth estimator is given for frame `frame`: the frame from `frames`, its name, the camera's size.
+                           FeatureDomain domain, FrameSource& frames, const cv::Mat& mask, int frame,
+                           cv::Mat* rgb = nullptr);
+// What a depth estimator is given for frame `frame`: the frame from `frames`, its name, the camera's size, the mask.
 KeyframeInput keyframe_input(const SequenceSettings& sequence, const CameraModel& camera, FrameSource& frames,
-                             int frame);
+                             const cv::Mat& mask, int frame);
 
 // The camera of stage `stage` (0-based): the full camera scaled by registration.scales[stage].
 std::shared_ptr<const CameraModel> stage_camera(const RunConfig& run, const RegistrationInputs& inputs, std::size_t stage);

@@ -56,7 +56,7 @@ AlignmentOverlay::AlignmentOverlay(const RunConfig& run, const Registry& registr
   // The keyframes the registration of this config will use, chosen the same way.
   const FeatureDomain domain = feature_domain_from_name(run.registration.domain);
   auto target_at = [&](int frame) {
-    return frame_target_image(run, *camera_, *depth_estimator_, domain, *frames_, frame);
+    return frame_target_image(run, *camera_, *depth_estimator_, domain, *frames_, mask_full_, frame);
   };
   keyframes_ = choose_keyframes(run, camera_, mask_full_, domain == FeatureDomain::Colour, num_frames_, target_at);
   if (!mask_full_.empty()) outside_mask_ = mask_full_ == 0;
@@ -96,6 +96,7 @@ const cv::Mat& AlignmentOverlay::target_edges(int frame) {
   in.sequence_dir = sequence_.dir;
   in.width_px = camera_->width_px();
   in.height_px = camera_->height_px();
+  in.mask = mask_full_;
   const cv::Mat depth = estimate_target_depth(*depth_estimator_, depth_estimator_name_, in);
   const cv::Mat depth_preview = image_at_camera_size(depth, *preview_camera_);
   KeyframeFeatures features;
