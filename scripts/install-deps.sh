@@ -6,6 +6,7 @@ packages=(
   libeigen3-dev        # linear algebra: poses, CMA-ES
   libembree-dev        # CPU raycasting (the renderer plugin)
   libopencv-dev        # Canny, Gaussian blur, image codecs; videoio with FFMPEG (sequence.video: mp4, avi, mkv)
+  libopencv-dnn-dev    # the onnx depth estimator: a depth network run in-process (libopencv-dev pulls it in too)
   libyaml-cpp-dev      # configs and results, with line numbers for errors
   libtinyobjloader-dev # Wavefront OBJ parsing
   libmeshoptimizer-dev # simplified meshes for the coarse registration stages (fewer BVH levels per ray)
@@ -19,6 +20,7 @@ packages=(
   catch2               # the test suite
   python3-numpy python3-yaml  # python/c3reg_io, the Python reader of every output (and its ctest test)
   python3-opencv       # its PNG/TIFF decoder: 16-bit RGB TIFFs as stored, by the OpenCV the C++ side writes with
+  python3-onnx         # the tiny ONNX models of the onnx depth estimator's tests (tests/onnx/make_test_models.py)
   clang libclang-rt-14-dev libomp-dev  # the fuzz harnesses (tests/fuzz): clang's libFuzzer runtime, its OpenMP
   slurm-wlm munge      # c3reg sweep --slurm's test: a single-node cluster on localhost (scripts/slurm-local.sh)
 )

@@ -46,6 +46,18 @@ add_test(NAME python_reader
          WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
 set_tests_properties(python_reader PROPERTIES TIMEOUT 300)
 
+# Tiny ONNX models with closed-form outputs for the onnx depth estimator's tests, written at build time by
+# onnx.helper (Debian's python3-onnx) rather than kept as binaries in the repository.
+set(C3REG_TEST_ONNX_DIR ${CMAKE_BINARY_DIR}/test_data/onnx)
+add_custom_command(OUTPUT ${C3REG_TEST_ONNX_DIR}/grey.onnx ${C3REG_TEST_ONNX_DIR}/grey_fixed_16x20.onnx
+                          ${C3REG_TEST_ONNX_DIR}/three_channels.onnx
+                   COMMAND ${C3REG_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/onnx/make_test_models.py ${C3REG_TEST_ONNX_DIR}
+                   DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/onnx/make_test_models.py
+                   COMMENT "ONNX test models (python3-onnx)")
+add_custom_target(c3reg_test_onnx_models DEPENDS ${C3REG_TEST_ONNX_DIR}/grey.onnx)
+add_dependencies(c3reg_tests c3reg_test_onnx_models)
+target_compile_definitions(c3reg_tests PRIVATE C3REG_TEST_ONNX_DIR="${C3REG_TEST_ONNX_DIR}")
+
 # c3reg sweep --slurm against a real Slurm: scripts/slurm-local.sh starts a single-node cluster (munged, slurmctld,
 # slurmd on localhost, everything in build/slurm) before the test and stops it after. Needs Debian's slurm-wlm
 # and munge (scripts/install-deps.sh); the test fails, not skips, when the cluster cannot start.
