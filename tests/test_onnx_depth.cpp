@@ -110,6 +110,7 @@ TEST_CASE("onnx depth: a missing, unreadable or ill-fitting model is refused, na
   REQUIRE_THROWS_WITH(OnnxDepth(s).estimate(k), Contains("three_channels.onnx: the model's output is 1x3x16x20") &&
                                                     Contains("one channel"));
 
-  s.model = "";
-  REQUIRE_THROWS_WITH(OnnxDepth(s), Contains("no model") && Contains("depth_estimator.model"));
+  s.model = "";  // the default: made without complaint (every component must be), refused when first used
+  const OnnxDepth no_model(s);
+  REQUIRE_THROWS_WITH(no_model.estimate(k), Contains("no model") && Contains("depth_estimator.model"));
 }

@@ -37,7 +37,7 @@ namespace {
 const std::map<std::string, std::set<std::string>> kBundledComponents = {
     {"camera", {"omni", "pinhole"}},
     {"renderer", {"embree", "raster"}},
-    {"depth_estimator", {"files"}},
+    {"depth_estimator", {"files", "onnx"}},
     {"loss", {"depth_gc", "depth_l1", "depth_l2", "depth_ncc", "edge_dice", "edge_l1", "edge_l2", "edge_ncc", "edge_product"}},
     {"optimizer", {"ceres", "cmaes", "nlopt"}},
 };
@@ -77,7 +77,7 @@ TEST_CASE("c3reg plugins lists every bundled component: one library per plugins/
           CHECK(libraries.count(library) == 1);
         }
   CHECK(folders == static_cast<int>(libraries.size()));
-  CHECK(folders == 12);  // the bundled plugin folders: a new one needs its components listed above
+  CHECK(folders == 13);  // the bundled plugin folders: a new one needs its components listed above
 }
 
 TEST_CASE("every registered component conforms: documented, defaults valid, can be made, passes its kind's checks") {

@@ -32,9 +32,6 @@ std::string shape_text(const cv::Mat& blob) {
 }  // namespace
 
 OnnxDepth::OnnxDepth(OnnxDepthSettings settings) : s_(std::move(settings)) {
-  if (s_.model.empty())
-    fail(std::string(kWhat) + ": no model: set depth_estimator.model to an ONNX file (e.g. --set "
-         "depth_estimator.model=depth.onnx, relative to the sequence config)");
   if (s_.input_width_px < 8 || s_.input_height_px < 8)
     fail(std::string(kWhat) + ": input " + std::to_string(s_.input_width_px) + "x" + std::to_string(s_.input_height_px) +
          " px: the network's input must be at least 8x8");
@@ -51,6 +48,11 @@ std::string OnnxDepth::model_path(const KeyframeInput& keyframe) const {
 }
 
 void OnnxDepth::load(const std::string& path) const {
+  // Checked on first use, not when made: every component must be constructible from its defaults (the
+  // conformance kit makes each one so), and no network ships as the default yet.
+  if (s_.model.empty())
+    fail(std::string(kWhat) + ": no model: set depth_estimator.model to an ONNX file (e.g. --set "
+         "depth_estimator.model=depth.onnx, relative to the sequence config)");
   if (!path_exists(path)) fail(path + ": no such file (" + kWhat + ": model)");
   auto net = std::make_unique<cv::dnn::Net>();
   try {

@@ -28,7 +28,7 @@ struct OnnxDepthSettings {
 
 class OnnxDepth final : public DepthEstimator {
  public:
-  explicit OnnxDepth(OnnxDepthSettings settings);  // checks the settings; the model is read on first use
+  explicit OnnxDepth(OnnxDepthSettings settings);  // checks the settings; the model is read (and required) on first use
   cv::Mat estimate(const KeyframeInput& keyframe) const override;
 
   // The model file a keyframe of this sequence uses (for messages and tests).
