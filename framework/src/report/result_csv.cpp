@@ -16,8 +16,8 @@ namespace c3reg::report {
 namespace {
 
 // Lines of a CSV whose first line is one of `headers` (checked), each with as many numbers as that header has
-// columns. Returns which header the file has: a file of an older layout is read as that layout.
-std::size_t read_csv(const std::string& path, const std::string& kind, const std::vector<std::string>& headers,
+// columns: a file of an older layout is read as that layout, and on_row sees its shorter rows.
+void read_csv(const std::string& path, const std::string& kind, const std::vector<std::string>& headers,
                      const std::function<void(int, const std::vector<double>&)>& on_row) {
   std::string first;
   {
@@ -48,7 +48,6 @@ std::size_t read_csv(const std::string& path, const std::string& kind, const std
     on_row(line, values);
     return true;
   });
-  return static_cast<std::size_t>(found - headers.begin());
 }
 
 int whole(double v, const std::string& path, int line, const char* what) {

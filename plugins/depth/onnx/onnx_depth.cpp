@@ -23,6 +23,18 @@ std::string opencv_reason(const cv::Exception& e) {
   return nl == std::string::npos ? m : m.substr(0, nl);
 }
 
+// OpenCV's log level for as long as it lives, restored however the scope is left.
+class LogLevelFor {
+ public:
+  explicit LogLevelFor(cv::utils::logging::LogLevel level) : before_(cv::utils::logging::setLogLevel(level)) {}
+  ~LogLevelFor() { cv::utils::logging::setLogLevel(before_); }
+  LogLevelFor(const LogLevelFor&) = delete;
+  LogLevelFor& operator=(const LogLevelFor&) = delete;
+
+ private:
+  cv::utils::logging::LogLevel before_;
+};
+
 std::string shape_text(const cv::Mat& blob) {
   std::ostringstream s;
   for (int i = 0; i < blob.dims; ++i) s << (i ? "x" : "") << blob.size[i];
@@ -68,14 +80,12 @@ void OnnxDepth::load(const std::string& path) const {
   const int size[] = {1, 3, s_.input_height_px, s_.input_width_px};
   cv::Mat blank(4, size, CV_32F, cv::Scalar(0));
   cv::Mat out;
-  // OpenCV logs a failing layer's shapes to stderr before it throws; the error below says it once, by name.
-  const auto log_level = cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
   try {
+    // OpenCV logs a failing layer's shapes to stderr before it throws; the error below says it once, by name.
+    const LogLevelFor silent(cv::utils::logging::LOG_LEVEL_SILENT);
     net->setInput(blank);
     out = net->forward();
-    cv::utils::logging::setLogLevel(log_level);
   } catch (const cv::Exception& e) {
-    cv::utils::logging::setLogLevel(log_level);
     fail(path + ": the model does not run on a 1x3x" + std::to_string(s_.input_height_px) + "x" +
          std::to_string(s_.input_width_px) + " input (set depth_estimator.input_width_px and input_height_px to "
          "the network's input size): " + opencv_reason(e));
@@ -117,7 +127,7 @@ cv::Mat OnnxDepth::estimate(const KeyframeInput& keyframe) const {
       fail(path + ": the model failed on " + keyframe.rgb_path + ": " + opencv_reason(e));
     }
   }
-  const int h = out.dims == 2 ? out.rows : out.size[out.dims - 2], w = out.dims == 2 ? out.cols : out.size[out.dims - 1];
+  const int h = out.size[out.dims - 2], w = out.size[out.dims - 1];  // 1x1xHxW, 1xHxW or HxW (load checked)
   cv::Mat net_out(h, w, CV_32F, out.ptr<float>());
   cv::Mat depth(h, w, CV_32F);
   const bool inverse = s_.output == "inverse_relative";
