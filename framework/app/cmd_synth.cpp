@@ -62,6 +62,15 @@ void add_synth_commands(CLI::App& app, Action* action) {
   add_seed_flag(sequence, seed.get());
   sequence->add_option("--texture", sa->texture, "Appearance (mucosa_a, mucosa_b, mucosa_c; heldout is kept for the paper set)")->capture_default_str();
   sequence->add_option("--specular", sa->specular_strength, "Height of the mucosa's highlights (0 = matte)")->capture_default_str()->check(CLI::Range(0.0, 10.0));
+  sequence->add_flag("--flat-shading", [sa](std::int64_t) { sa->smooth_shading = false; },
+                     "Shade each face with its own normal, as frames were made before 2026-12-22 (default: interpolated "
+                     "vertex normals)");
+  sequence->add_option("--vignetting", sa->vignetting, "Darkening at the scope mask's rim, as a fraction of the centre's light")
+      ->capture_default_str()->check(CLI::Range(0.0, 1.0));
+  sequence->add_option("--lens-blur", sa->lens_blur_px, "Lens blur: a Gaussian's sigma in pixels of a 1350 px frame (0 = sharp)")
+      ->capture_default_str()->check(CLI::Range(0.0, 20.0));
+  sequence->add_flag("--true-depth", sa->write_true_depth,
+                     "Also write the render's depth unmodified into depth_true/ (training pairs, scoring a network)");
   sequence->add_option("--fps", sa->frame_rate_hz, "Video frame rate (Hz)")->capture_default_str()->check(CLI::Range(1.0, 1000.0));
   sequence->add_option("--time-offset", sa->time_offset_s, "Shift of the pose log against the video (s)")->capture_default_str();
   auto handeye_error = std::make_shared<std::vector<double>>(std::vector<double>{0, 0});

@@ -1,5 +1,6 @@
 // Synthetic sequences with a known ground truth: camera path in the lumen, a hidden T_gt, hand-eye calibration,
-// a 63 Hz robot pose log, textured specular RGB frames, GAN-like target depth, the scope mask.
+// a 63 Hz robot pose log, textured specular RGB frames with the optics' vignetting and blur, GAN-like target depth,
+// the scope mask (and, when asked, the true depth).
 #include "c3reg/synth/sequence.h"
 
 #include <yaml-cpp/yaml.h>
@@ -21,6 +22,7 @@
 #include "c3reg/image_io.h"
 #include "c3reg/machine.h"
 #include "c3reg/mesh.h"
+#include "c3reg/mesh_normals.h"
 #include "c3reg/output_folder.h"
 #include "c3reg/pose_log.h"
 #include "c3reg/ray_table.h"
@@ -91,13 +93,15 @@ struct Appearance {
 
 // Colour of one pixel: solid texture times the light at the camera (inverse-square-like falloff) with a
 // Blinn-Phong highlight, which is where the lubricated mucosa of a real phantom glints.
-cv::Vec3b shade(const Appearance& a, const Eigen::Vector3f& albedo, float cos_theta, float distance_mm, float noise) {
+// `vignette` scales the light that reaches the sensor (1 at the centre), before the noise, as the optics do.
+cv::Vec3b shade(const Appearance& a, const Eigen::Vector3f& albedo, float cos_theta, float distance_mm, float noise,
+                float vignette) {
   const float falloff = 1.0f / (1.0f + std::pow(distance_mm / static_cast<float>(a.light_falloff_mm), 2.0f));
   const float diffuse = (0.15f + 0.85f * cos_theta) * falloff * 1.6f;
   const float specular = static_cast<float>(a.specular_strength) * std::pow(cos_theta, static_cast<float>(a.shininess)) * falloff * 2.0f;
   cv::Vec3b out;
   for (int c = 0; c < 3; ++c) {
-    float linear = albedo[c] * diffuse + specular + noise;
+    float linear = (albedo[c] * diffuse + specular) * vignette + noise;
     float srgb = std::pow(std::clamp(linear, 0.0f, 1.0f), 1.0f / 2.2f);
     out[2 - c] = static_cast<uint8_t>(std::lround(255.0f * srgb));  // BGR for OpenCV
   }
@@ -254,6 +258,9 @@ void synthesize_sequence(const SequenceSynthSettings& s, const Registry& registr
   RayTable rays = make_ray_table(*camera, mask);
   make_dirs(join_path(dir, kSynthRgbFolder));
   make_dirs(join_path(dir, "depth"));
+  if (s.write_true_depth) make_dirs(join_path(dir, kSynthTrueDepthFolder));
+  const std::vector<Eigen::Vector3f> normals = s.smooth_shading ? vertex_normals(mesh) : std::vector<Eigen::Vector3f>();
+  const double rim_radius_px = 0.5 * std::hypot(w, h) * 0.86;  // scope_mask's
   Appearance appearance;
   appearance.texture = s.texture;
   appearance.specular_strength = s.specular_strength;
@@ -264,7 +271,8 @@ void synthesize_sequence(const SequenceSynthSettings& s, const Registry& registr
       << " triangles, lumen " << std::lround(length) << " mm, trajectory starts at " << std::lround(ts.start_offset_mm)
       << " mm\n";
   for (int f = 0; f < s.frames; ++f) {
-    renderer->render(rays, C_frames[f], kRenderDepth | kRenderShading | kRenderHitPoint, &r);
+    renderer->render(rays, C_frames[f], kRenderDepth | kRenderShading | kRenderHitPoint | kRenderPrimitive, &r);
+    const Eigen::Vector3f camera_centre_model = C_frames[f].translation().cast<float>();
     cv::Mat rgb(h, w, CV_8UC3, cv::Scalar(0, 0, 0));
     const uint64_t frame_seed = s.seed * 1000003ull + static_cast<uint64_t>(f);
 #pragma omp parallel for schedule(static)
@@ -275,9 +283,15 @@ void synthesize_sequence(const SequenceSynthSettings& s, const Registry& registr
         if (depth <= 0) continue;
         const cv::Vec3f p = r.hit_point_model.at<cv::Vec3f>(v, u);
         const Eigen::Vector3f albedo = colon_texture(Eigen::Vector3f(p[0], p[1], p[2]), appearance.texture);
-        const float cos_theta = (r.shading.at<float>(v, u) - 0.1f) / 0.9f;
+        float cos_theta = (r.shading.at<float>(v, u) - 0.1f) / 0.9f;
+        if (s.smooth_shading) {
+          const Eigen::Vector3f hit(p[0], p[1], p[2]), to_camera = (camera_centre_model - hit).normalized();
+          cos_theta = std::min(1.0f, std::abs(interpolated_normal(mesh, normals, r.primitive_id.at<int>(v, u), hit).dot(to_camera)));
+        }
         const float distance = depth / std::max(1e-3f, rays.ray_camera[rays.index(u, v)].z());
-        rgb.at<cv::Vec3b>(v, u) = shade(appearance, albedo, cos_theta, distance, 0.01f * static_cast<float>(noise.normal()));
+        const double rim = std::hypot(u - 0.5 * (w - 1), v - 0.5 * (h - 1)) / rim_radius_px;
+        rgb.at<cv::Vec3b>(v, u) = shade(appearance, albedo, cos_theta, distance, 0.01f * static_cast<float>(noise.normal()),
+                                        static_cast<float>(1 - s.vignetting * rim * rim));
       }
     }
     // Every 4th pixel of every 4th row is plenty for a centroid.
@@ -289,7 +303,13 @@ void synthesize_sequence(const SequenceSynthSettings& s, const Registry& registr
           seen_count += 1;
         }
     const std::string name = frame_name(kSynthRgbPattern, f);  // the depth file's name too
+    if (s.lens_blur_px > 0) cv::GaussianBlur(rgb, rgb, cv::Size(0, 0), s.lens_blur_px * s.image_scale);
     write_image(join_path(join_path(dir, kSynthRgbFolder), name), rgb);
+    if (s.write_true_depth) {
+      cv::Mat true_depth = r.depth_mm.clone();
+      true_depth.setTo(0, mask == 0);
+      write_image(join_path(join_path(dir, kSynthTrueDepthFolder), name), encode_depth_u16(true_depth));
+    }
 
     // Target depth as a network would predict it: a per-frame scale error, a smooth distortion, noise, and the
     // smoothness of a generator's output; "far" where nothing was hit.
@@ -365,6 +385,8 @@ void synthesize_sequence(const SequenceSynthSettings& s, const Registry& registr
          << ", trajectory " << (s.trajectory == TrajectoryType::Simple ? "simple" : s.trajectory == TrajectoryType::Moderate ? "moderate" : "complex")
          << (s.stop_go_period_s > 0 ? " (stop-and-go, period " + number_text(s.stop_go_period_s) + " s)" : "")
          << ", texture " << s.texture << ", specular " << number_text(s.specular_strength)
+         << (s.smooth_shading ? ", smooth" : ", flat") << " shading, vignetting " << number_text(s.vignetting)
+         << ", lens blur " << number_text(s.lens_blur_px) << " px"
          << (s.time_offset_s != 0 ? ", pose log shifted by " + number_text(s.time_offset_s) + " s" : "")
          << (s.handeye_error_deg > 0 || s.handeye_error_mm > 0
                  ? ", X off by " + number_text(s.handeye_error_deg) + " deg and " + number_text(s.handeye_error_mm) + " mm"

@@ -29,6 +29,16 @@ struct SequenceSynthSettings {
   // Height of the Blinn-Phong highlight where the wet mucosa faces the scope's light; 0 = matte, as the colour
   // domain's Lambertian render models it (the highlights' rims are edges that render never has).
   double specular_strength = 0.6;
+  // The optics' look, which a depth network trained on these frames must learn to see through. Smooth shading
+  // interpolates vertex normals across faces (false: each face flat, as the frames were before 2026-12-22); the
+  // vignetting darkens the image towards the scope mask's rim by this fraction (quadratic in the radius); the lens
+  // blur is a Gaussian of this σ in pixels of a full-size (1350 px) frame, scaled with the image.
+  bool smooth_shading = true;
+  double vignetting = 0.3;
+  double lens_blur_px = 1.0;
+  // Also write the render's depth unmodified into depth_true/ (C3VD's 16-bit encoding), next to the network-like
+  // depth/: training pairs for a depth network, and the reference its output is scored against.
+  bool write_true_depth = false;
   double frame_rate_hz = 30, pose_rate_hz = 63;
   double time_offset_s = 0;    // shift of the pose log against the video (what `c3reg sync` must find)
   // An error in the hand-eye calibration: the config's X is the true X times a rigid error of this rotation (about
@@ -67,5 +77,7 @@ cv::Size synthetic_frame_size(const Registry& registry, double image_scale);
 // Where in out_dir synthesize_sequence writes the video frames (its config's sequence.rgb_folder and rgb_pattern).
 constexpr const char* kSynthRgbFolder = "rgb";
 constexpr const char* kSynthRgbPattern = "%04d.png";
+// Where it writes the true depth when SequenceSynthSettings::write_true_depth (same file names as rgb/).
+constexpr const char* kSynthTrueDepthFolder = "depth_true";
 
 }  // namespace c3reg::synth
