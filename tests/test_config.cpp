@@ -233,3 +233,31 @@ TEST_CASE("the run's threads reach the renderer as its own parameter, unless its
   run = c3reg::resolve_run_config(Config::from_string("loss: edge_product\n", "run.yaml"), registry);
   CHECK(run.renderer.params.get_int("threads") == 0);  // every core, OpenMP's default
 }
+
+TEST_CASE("--set SECTION.plugin=OTHER drops the file's keys the other plugin does not have, and keeps the rest",
+          "[config]") {
+  c3reg::Registry& registry = c3reg_test::test_registry();
+  // A config written for the files estimator, switched to onnx on the command line: `folder` was the old plugin's.
+  Config c = Config::from_string("depth_estimator:\n  plugin: files\n  folder: depth\n", "run.yaml");
+  c.apply_override("depth_estimator.plugin=onnx");
+  c.apply_override("depth_estimator.input_width_px=160");
+  const c3reg::RunConfig run = c3reg::resolve_run_config(c, registry);
+  CHECK(run.depth_estimator.name == "onnx");
+  CHECK(run.depth_estimator.params.get_int("input_width_px") == 160);
+  CHECK_FALSE(c3reg::resolved_config_yaml(run)["depth_estimator"]["folder"]);
+  // A key the new plugin shares stays: an omni camera's size carries over to a pinhole, its polynomial does not.
+  Config cam = Config::from_string("camera:\n  plugin: omni\n  width_px: 200\n  height_px: 160\n  a0: 300\n", "run.yaml");
+  cam.apply_override("camera.plugin=pinhole");
+  const c3reg::RunConfig pinhole = c3reg::resolve_run_config(cam, registry);
+  CHECK(pinhole.camera.params.get_int("width_px") == 200);
+  CHECK(pinhole.camera.params.get_int("height_px") == 160);
+  CHECK_FALSE(c3reg::resolved_config_yaml(pinhole)["camera"]["a0"]);
+  // A wrong key given on the command line is still refused, naming the --set.
+  Config wrong = Config::from_string("depth_estimator:\n  plugin: files\n  folder: depth\n", "run.yaml");
+  wrong.apply_override("depth_estimator.plugin=onnx");
+  wrong.apply_override("depth_estimator.folder=x");
+  CHECK_THROWS_WITH(c3reg::resolve_run_config(wrong, registry), Contains("--set depth_estimator.folder=x"));
+  // Without a plugin change nothing is dropped: the file's unknown key is the file's mistake.
+  Config same = Config::from_string("depth_estimator:\n  plugin: files\n  folderr: depth\n", "run.yaml");
+  CHECK_THROWS_WITH(c3reg::resolve_run_config(same, registry), Contains("run.yaml:3"));
+}

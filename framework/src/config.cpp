@@ -1,6 +1,7 @@
 // Config loading, --set overrides and validation against declared parameters.
 #include "c3reg/config.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -248,7 +249,24 @@ Params resolve_component(const Config& config, const Registry& registry, Compone
       fail(config.where(section_path + ".plugin", at) + ": '" + section_path + "': " + e.what());
     }
   }
-  return resolve_params(config, section_path, node.IsMap() ? node : YAML::Node(), info->params, {"plugin"});
+  // `--set depth_estimator.plugin=onnx` on a config written for `files`: the file's keys that the new plugin does not
+  // have (its `folder`) belonged to the old one, so they are dropped rather than refused. Keys set on the command
+  // line, and keys the new plugin shares (an edge loss's sigma_px), stay.
+  YAML::Node section = node.IsMap() ? node : YAML::Node();
+  auto set_on_command_line = [&](const std::string& key_path) {
+    return config.where(key_path, YAML::Node()).rfind("--set ", 0) == 0;
+  };
+  if (section.IsMap() && set_on_command_line(section_path + ".plugin")) {
+    YAML::Node kept(YAML::NodeType::Map);
+    for (const auto& kv : section) {
+      const std::string key = kv.first.Scalar();
+      const bool known = key == "plugin" || std::any_of(info->params.begin(), info->params.end(),
+                                                        [&](const ParamSpec& s) { return s.name == key; });
+      if (known || set_on_command_line(section_path + "." + key)) kept[kv.first] = kv.second;
+    }
+    section = kept;
+  }
+  return resolve_params(config, section_path, section, info->params, {"plugin"});
 }
 
 YAML::Node params_to_yaml(const Params& params, const std::vector<ParamSpec>& specs) {
