@@ -32,6 +32,7 @@ void add_align_command(CLI::App& app, Action* action);       // `c3reg align`: m
 void add_import_command(CLI::App& app, Action* action);      // `c3reg import c3vd`: config.ini -> YAML
 void add_report_command(CLI::App& app, Action* action);      // `c3reg report`: one HTML page about a folder
 void add_export_commands(CLI::App& app, Action* action);     // `c3reg export colmap|nerfstudio`
+void add_depth_command(CLI::App& app, Action* action);       // `c3reg depth`: the depth estimator's frames
 
 // Loads the plugins of the default folders, `extra` and $C3REG_PLUGIN_PATH into a process-wide registry.
 c3reg::Registry& loaded_registry(const std::vector<std::string>& extra);

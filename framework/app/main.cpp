@@ -38,6 +38,7 @@ int main(int argc, char** argv) {
   c3reg_app::Action action;
   c3reg_app::add_register_command(app, &action);
   c3reg_app::add_rendergt_command(app, &action);
+  c3reg_app::add_depth_command(app, &action);
   c3reg_app::add_evaluate_command(app, &action);
   c3reg_app::add_sweep_command(app, &action);
   c3reg_app::add_landscape_command(app, &action);
