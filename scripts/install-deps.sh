@@ -21,6 +21,7 @@ packages=(
   python3-numpy python3-yaml  # python/c3reg_io, the Python reader of every output (and its ctest test)
   python3-opencv       # its PNG/TIFF decoder: 16-bit RGB TIFFs as stored, by the OpenCV the C++ side writes with
   python3-onnx         # the tiny ONNX models of the onnx depth estimator's tests (tests/onnx/make_test_models.py)
+  python3-torch        # training the depth network and exporting it to ONNX (python/depth_net, make train-depth)
   clang libclang-rt-14-dev libomp-dev  # the fuzz harnesses (tests/fuzz): clang's libFuzzer runtime, its OpenMP
   slurm-wlm munge      # c3reg sweep --slurm's test: a single-node cluster on localhost (scripts/slurm-local.sh)
 )

@@ -45,6 +45,13 @@ add_test(NAME python_reader
                  ${C3REG_PYTHON} -m unittest -v test_c3reg_io
          WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
 set_tests_properties(python_reader PROPERTIES TIMEOUT 300)
+# The depth network's training tools (python/depth_net) end to end at a tiny size: pairs made by c3reg, a seeded
+# few-step training twice (same weights), the ONNX export scored through OpenCV DNN and run by `c3reg depth`.
+add_test(NAME depth_net_training
+         COMMAND ${CMAKE_COMMAND} -E env C3REG_BIN=$<TARGET_FILE:c3reg> PYTHONDONTWRITEBYTECODE=1
+                 C3REG_TEST_SCRATCH=${CMAKE_BINARY_DIR}/test_data/depth_net ${C3REG_PYTHON} -m unittest -v test_depth_net
+         WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
+set_tests_properties(depth_net_training PROPERTIES TIMEOUT 300)
 
 # Tiny ONNX models with closed-form outputs for the onnx depth estimator's tests, written at build time by
 # onnx.helper (Debian's python3-onnx) rather than kept as binaries in the repository.
