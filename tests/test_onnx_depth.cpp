@@ -4,9 +4,15 @@
 
 #include <fstream>
 
+#include <algorithm>
+#include <opencv2/imgcodecs.hpp>
+
 #include "c3reg/atomic_file.h"
+#include "c3reg/c3vd_codec.h"
 #include "c3reg/error.h"
+#include "c3reg/plugin.h"
 #include "onnx_depth.h"
+#include "test_fixture_sequence.h"
 #include "test_helpers.h"
 
 using c3reg::OnnxDepth;
@@ -16,6 +22,10 @@ using Catch::Matchers::Contains;
 namespace {
 
 const std::string kModels = C3REG_TEST_ONNX_DIR;
+// The shipped network's AbsRel on the fixture's frames (after the per-frame scale) stays below this. Measured
+// 0.147, 0.148 and 0.169 on frames 0, 15 and 29 (2026-12-22, the 2-core AMD EPYC VM); the same network with random
+// weights scored 0.67 on the held-out texture's frames. A broken export, input order or scale fails it.
+constexpr double kShippedAbsRelBound = 0.25;
 
 // A W x H frame of one BGR colour.
 c3reg::KeyframeInput uniform_frame(int width, int height, cv::Scalar bgr) {
@@ -113,4 +123,51 @@ TEST_CASE("onnx depth: a missing, unreadable or ill-fitting model is refused, na
   s.model = "";  // the default: made without complaint (every component must be), refused when first used
   const OnnxDepth no_model(s);
   REQUIRE_THROWS_WITH(no_model.estimate(k), Contains("no model") && Contains("depth_estimator.model"));
+}
+
+TEST_CASE("onnx depth: the shipped network is the plugin's default, and sees the depth of a frame it never saw",
+          "[onnx_depth]") {
+  // The registry's onnx estimator, made from its defaults: the model beside the plugin (plugins/depth/onnx/models).
+  c3reg::Registry& registry = c3reg_test::test_registry();
+  const auto& info = registry.require(c3reg::ComponentKind::DepthEstimator, "onnx");
+  auto net = registry.create<c3reg::DepthEstimator>("onnx", c3reg::default_params(info));
+  // A phantom (seed 7) and a camera path of no training sequence (python/depth_net/recipe.py), its true depth.
+  const std::string seq = c3reg_test::fixture_sequence_dir("true_depth_sequence", " --true-depth");
+  const cv::Mat mask = cv::imread(seq + "/mask.png", cv::IMREAD_GRAYSCALE);
+  std::vector<double> abs_rel;
+  for (int f : {0, 15, 29}) {
+    char name[16];
+    std::snprintf(name, sizeof name, "%04d.png", f);
+    c3reg::KeyframeInput k;
+    k.frame_index = f;
+    k.rgb_path = seq + "/rgb/" + name;
+    k.rgb = cv::imread(k.rgb_path, cv::IMREAD_COLOR);
+    k.width_px = k.rgb.cols;
+    k.height_px = k.rgb.rows;
+    k.sequence_dir = seq;
+    k.mask = mask;
+    const cv::Mat depth = net->estimate(k);
+    REQUIRE(depth.size() == k.rgb.size());
+    const cv::Mat truth = c3reg::decode_depth_u16(cv::imread(seq + "/depth_true/" + name, cv::IMREAD_UNCHANGED));
+    CHECK(cv::countNonZero((depth > 0) & (mask == 0)) == 0);  // 0 outside the mask
+    // AbsRel after the per-frame scale (median ratio), over pixels with a true depth.
+    std::vector<double> ratio;
+    for (int v = 0; v < truth.rows; ++v)
+      for (int u = 0; u < truth.cols; ++u)
+        if (truth.at<float>(v, u) > 0 && depth.at<float>(v, u) > 0)
+          ratio.push_back(truth.at<float>(v, u) / depth.at<float>(v, u));
+    REQUIRE(ratio.size() > truth.total() / 2);
+    std::nth_element(ratio.begin(), ratio.begin() + ratio.size() / 2, ratio.end());
+    const double s = ratio[ratio.size() / 2];
+    double sum = 0;
+    int n = 0;
+    for (int v = 0; v < truth.rows; ++v)
+      for (int u = 0; u < truth.cols; ++u) {
+        const float t = truth.at<float>(v, u), d = depth.at<float>(v, u);
+        if (t > 0 && d > 0) sum += std::abs(s * d - t) / t, ++n;
+      }
+    abs_rel.push_back(sum / n);
+  }
+  INFO("AbsRel per frame: " << abs_rel[0] << ", " << abs_rel[1] << ", " << abs_rel[2]);
+  for (double a : abs_rel) CHECK(a < kShippedAbsRelBound);
 }

@@ -60,8 +60,8 @@ std::string OnnxDepth::model_path(const KeyframeInput& keyframe) const {
 }
 
 void OnnxDepth::load(const std::string& path) const {
-  // Checked on first use, not when made: every component must be constructible from its defaults (the
-  // conformance kit makes each one so), and no network ships as the default yet.
+  // Checked on first use, not when made: a relative path needs the sequence's folder, and every component must be
+  // constructible from its defaults (the conformance kit makes each one so) even where the shipped model is absent.
   if (s_.model.empty())
     fail(std::string(kWhat) + ": no model: set depth_estimator.model to an ONNX file (e.g. --set "
          "depth_estimator.model=depth.onnx, relative to the sequence config)");
