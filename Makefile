@@ -3,7 +3,7 @@ BUILD ?= build
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
 
-.PHONY: deps build test demo sanitize fuzz bench accuracy regression clean
+.PHONY: deps build test demo demo-depth train-depth sanitize fuzz bench accuracy regression clean
 
 deps:
 	./scripts/install-deps.sh
@@ -17,6 +17,15 @@ test: build
 
 demo: build
 	BUILD=$(BUILD) ./scripts/demo.sh
+
+# The second demo: colour frames -> the shipped depth network -> registration -> ground truth (about 15 min on 2 cores).
+demo-depth: build
+	BUILD=$(BUILD) ./scripts/demo-depth.sh
+
+# Train the depth network from scratch, as the shipped one was (python/depth_net; about 70 min on 2 cores): the data
+# recipe, a seeded training, the ONNX export and its scores on the held-out splits, in $(BUILD)/depth_net.
+train-depth: build
+	BUILD=$(BUILD) ./scripts/train-depth.sh
 
 # The suite under AddressSanitizer + UndefinedBehaviorSanitizer, in its own build folder.
 sanitize: deps
