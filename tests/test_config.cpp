@@ -234,7 +234,7 @@ TEST_CASE("the run's threads reach the renderer as its own parameter, unless its
   CHECK(run.renderer.params.get_int("threads") == 0);  // every core, OpenMP's default
 }
 
-TEST_CASE("--set SECTION.plugin=OTHER drops the file's keys the other plugin does not have, and keeps the rest",
+TEST_CASE("a plugin changed by --set drops the file's keys the new plugin does not have, and keeps the rest",
           "[config]") {
   c3reg::Registry& registry = c3reg_test::test_registry();
   // A config written for the files estimator, switched to onnx on the command line: `folder` was the old plugin's.
