@@ -64,7 +64,7 @@ TEST_CASE("vertex normals: radial on a sphere, and smoother than the faces' insi
   CHECK(sum_smooth < 0.5 * sum_flat);
 }
 
-TEST_CASE("vertex normals: weighted by area; interpolation is exact at the vertices and on a plane", "[mesh_normals]") {
+TEST_CASE("vertex normals: weighted by area, and interpolated exactly at the vertices and on a plane", "[mesh_normals]") {
   // Two faces meet at the edge v0-v1: a big one in the plane z = 0 (normal +z, area 50) and a small one in the plane
   // x = 0 (normal +x, area 0.5). The shared vertices' normal is (0.5, 0, 50) normalized.
   c3reg::Mesh m;

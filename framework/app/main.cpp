@@ -38,7 +38,6 @@ int main(int argc, char** argv) {
   c3reg_app::Action action;
   c3reg_app::add_register_command(app, &action);
   c3reg_app::add_rendergt_command(app, &action);
-  c3reg_app::add_depth_command(app, &action);
   c3reg_app::add_evaluate_command(app, &action);
   c3reg_app::add_sweep_command(app, &action);
   c3reg_app::add_landscape_command(app, &action);
@@ -50,6 +49,7 @@ int main(int argc, char** argv) {
   c3reg_app::add_mask_command(app, &action);
   c3reg_app::add_undistort_command(app, &action);
   c3reg_app::add_export_commands(app, &action);
+  c3reg_app::add_depth_command(app, &action);
   c3reg_app::add_align_command(app, &action);
   c3reg_app::add_report_command(app, &action);
   c3reg_app::add_plugins_command(app, &action);
