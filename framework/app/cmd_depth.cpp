@@ -23,7 +23,7 @@ void add_depth_command(CLI::App& app, Action* action) {
   cmd->add_option("--first", args->options.first_frame, "First frame")->capture_default_str()->check(CLI::NonNegativeNumber);
   cmd->add_option("--last", args->options.last_frame, "Last frame, inclusive (default: the sequence's last)")
       ->check(CLI::NonNegativeNumber);
-  add_config_flags(cmd, &args->flags, "depth_estimator.plugin=onnx", false, true);
+  add_config_flags(cmd, &args->flags, "depth_estimator.plugin=onnx", false, false);
   add_overwrite_flag(cmd, &args->options.overwrite);
   cmd->callback([action, args]() {
     *action = [args]() {

@@ -251,7 +251,7 @@ Params resolve_component(const Config& config, const Registry& registry, Compone
   }
   // `--set depth_estimator.plugin=onnx` on a config written for `files`: the file's keys that the new plugin does not
   // have (its `folder`) belonged to the old one, so they are dropped rather than refused. Keys set on the command
-  // line, and keys the new plugin shares (an edge loss's sigma_px), stay.
+  // line, and keys the new plugin shares (a camera's width_px, from omni to pinhole), stay.
   YAML::Node section = node.IsMap() ? node : YAML::Node();
   auto set_on_command_line = [&](const std::string& key_path) {
     return config.where(key_path, YAML::Node()).rfind("--set ", 0) == 0;
