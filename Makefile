@@ -22,7 +22,7 @@ demo: build
 demo-depth: build
 	BUILD=$(BUILD) ./scripts/demo-depth.sh
 
-# Train the depth network from scratch, as the shipped one was (python/depth_net; about 70 min on 2 cores): the data
+# Train the depth network from scratch, as the shipped one was (python/depth_net; about 80 min on 2 cores): the data
 # recipe, a seeded training, the ONNX export and its scores on the held-out splits, in $(BUILD)/depth_net.
 train-depth: build
 	BUILD=$(BUILD) ./scripts/train-depth.sh
