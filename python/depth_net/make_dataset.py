@@ -18,7 +18,9 @@ import cv2
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
 import recipe  # noqa: E402
+from c3reg_io import FormatError, read_depth  # noqa: E402  (C3VD's 16-bit depth, as the C++ side writes it)
 
 INPUT_W, INPUT_H = 320, 256  # the onnx plugin's default input size
 
@@ -54,10 +56,12 @@ def load_pairs(folder, frames):
     rgbs, depths, valids = [], [], []
     for f in range(frames):
         bgr = cv2.imread(os.path.join(folder, "rgb", f"{f:04d}.png"), cv2.IMREAD_COLOR)
-        d16 = cv2.imread(os.path.join(folder, "depth_true", f"{f:04d}.png"), cv2.IMREAD_UNCHANGED)
-        if bgr is None or d16 is None:
+        if bgr is None:
             sys.exit(f"make_dataset: {folder}: frame {f} is missing")
-        depth = d16.astype(np.float32) * (100.0 / 65535.0)  # C3VD's 16-bit depth: 0-100 mm
+        try:
+            depth = read_depth(os.path.join(folder, "depth_true", f"{f:04d}.png"), invalid=0)  # mm, 0 = no surface
+        except FormatError as e:
+            sys.exit(f"make_dataset: {e}")
         valid = ((depth > 0) & (mask > 0)).astype(np.float32)
         # Resize depth weighted by validity, so a pixel at a silhouette or the mask's rim is not pulled to 0.
         small_valid = cv2.resize(valid, (INPUT_W, INPUT_H), interpolation=cv2.INTER_AREA)

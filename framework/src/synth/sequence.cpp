@@ -75,10 +75,14 @@ YAML::Node scaled_omni_camera(const ComponentInfo& omni, double s) {
   return cam;
 }
 
+// Radius (px) of the synthetic scope's image circle about the frame's centre: the mask's edge, and the rim the
+// vignetting darkens towards.
+double scope_rim_radius_px(int w, int h) { return 0.5 * std::hypot(w, h) * 0.86; }
+
 // Olympus frames are black outside a rounded octagon; the mask is that shape, as the scope's would be.
 cv::Mat scope_mask(int w, int h) {
   cv::Mat mask(h, w, CV_8U, cv::Scalar(255));
-  const double cx = 0.5 * (w - 1), cy = 0.5 * (h - 1), r = 0.5 * std::hypot(w, h) * 0.86;
+  const double cx = 0.5 * (w - 1), cy = 0.5 * (h - 1), r = scope_rim_radius_px(w, h);
   for (int v = 0; v < h; ++v)
     for (int u = 0; u < w; ++u)
       if (std::hypot(u - cx, v - cy) > r) mask.at<uint8_t>(v, u) = 0;
@@ -260,7 +264,9 @@ void synthesize_sequence(const SequenceSynthSettings& s, const Registry& registr
   make_dirs(join_path(dir, "depth"));
   if (s.write_true_depth) make_dirs(join_path(dir, kSynthTrueDepthFolder));
   const std::vector<Eigen::Vector3f> normals = s.smooth_shading ? vertex_normals(mesh) : std::vector<Eigen::Vector3f>();
-  const double rim_radius_px = 0.5 * std::hypot(w, h) * 0.86;  // scope_mask's
+  const double rim_radius_px = scope_rim_radius_px(w, h);
+  // Flat shading takes the renderer's cosine with the face normal; smooth shading computes its own from the hit.
+  const unsigned outputs = kRenderDepth | kRenderHitPoint | (s.smooth_shading ? kRenderPrimitive : kRenderShading);
   Appearance appearance;
   appearance.texture = s.texture;
   appearance.specular_strength = s.specular_strength;
@@ -271,7 +277,7 @@ void synthesize_sequence(const SequenceSynthSettings& s, const Registry& registr
       << " triangles, lumen " << std::lround(length) << " mm, trajectory starts at " << std::lround(ts.start_offset_mm)
       << " mm\n";
   for (int f = 0; f < s.frames; ++f) {
-    renderer->render(rays, C_frames[f], kRenderDepth | kRenderShading | kRenderHitPoint | kRenderPrimitive, &r);
+    renderer->render(rays, C_frames[f], outputs, &r);
     const Eigen::Vector3f camera_centre_model = C_frames[f].translation().cast<float>();
     cv::Mat rgb(h, w, CV_8UC3, cv::Scalar(0, 0, 0));
     const uint64_t frame_seed = s.seed * 1000003ull + static_cast<uint64_t>(f);
@@ -283,10 +289,12 @@ void synthesize_sequence(const SequenceSynthSettings& s, const Registry& registr
         if (depth <= 0) continue;
         const cv::Vec3f p = r.hit_point_model.at<cv::Vec3f>(v, u);
         const Eigen::Vector3f albedo = colon_texture(Eigen::Vector3f(p[0], p[1], p[2]), appearance.texture);
-        float cos_theta = (r.shading.at<float>(v, u) - 0.1f) / 0.9f;
+        float cos_theta;
         if (s.smooth_shading) {
           const Eigen::Vector3f hit(p[0], p[1], p[2]), to_camera = (camera_centre_model - hit).normalized();
           cos_theta = std::min(1.0f, std::abs(interpolated_normal(mesh, normals, r.primitive_id.at<int>(v, u), hit).dot(to_camera)));
+        } else {
+          cos_theta = (r.shading.at<float>(v, u) - 0.1f) / 0.9f;
         }
         const float distance = depth / std::max(1e-3f, rays.ray_camera[rays.index(u, v)].z());
         const double rim = std::hypot(u - 0.5 * (w - 1), v - 0.5 * (h - 1)) / rim_radius_px;
