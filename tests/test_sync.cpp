@@ -27,14 +27,11 @@ constexpr double kFps = 30, kFramePeriod = 1 / kFps;
 
 // 90 frames (3 s) with the speed going from 0 to 10 mm/s and back; small images, since flow needs no detail.
 std::string sync_sequence(const std::string& name, const std::string& trajectory, int seed, double time_offset_s) {
-  const std::string seq = std::string(C3REG_BINARY_DIR) + "/test_data/" + name;
-  if (std::filesystem::exists(seq + "/gt.yaml")) return seq;
   char offset[32];
   std::snprintf(offset, sizeof offset, "%.17g", time_offset_s);
-  c3reg_test::run_c3reg("synth sequence --mesh " + c3reg_test::fixture_phantom_path() + " --trajectory " + trajectory +
-                        " --stop-go 1.5 --speed 5 --frames 90 --scale 0.1 --seed " + std::to_string(seed) +
-                        " --time-offset " + offset + " --out " + seq);
-  return seq;
+  return c3reg_test::fixture_synth_sequence(name, "--trajectory " + trajectory +
+                                                      " --stop-go 1.5 --speed 5 --frames 90 --scale 0.1 --seed " +
+                                                      std::to_string(seed) + " --time-offset " + offset);
 }
 
 // Sequence A: a positive offset of 7.11 frames; B: a negative one of -12.369 frames, on another trajectory.
