@@ -116,9 +116,14 @@ TEST_CASE("a small registration recovers the hidden ground truth and writes a co
 
 TEST_CASE("the colour domain registers a matte sequence from its frames' edges, closer than it started",
           "[end-to-end][colour]") {
-  // The paper's baseline: edges of the grey frames against a Lambertian render lit from the camera. On the matte
-  // fixture (no highlights, which that render lacks) it comes within about 2 degrees and 2 mm of the truth from
-  // 5.4 degrees and 7.7 mm off; the same run on the small sequence, with highlights, ended 3.59 deg / 4.92 mm off.
+  // The paper's baseline: edges of the grey frames against a Lambertian render lit from the camera, on the matte
+  // fixture (no highlights, which that render lacks), from 5.4 degrees and 7.7 mm off. Its answer depends on the
+  // search's seed far more than a depth-domain one does: the run below, seeds 1 to 12 (the 2-core VM, 2026-12-24),
+  // ended 0.61-3.47 deg (median 1.47) and 1.15-2.73 mm (median 1.77) off. So the bounds sit above the worst of the
+  // twelve, where a different CPU's last bits cannot cross them; a run that stays at the start, or leaves it for a
+  // worse pose, fails. At 12 x 25 candidates per stage (this test's budget before) the same seeds ended 1.88-5.59 deg
+  // off, seed 1 further than it started, which is why it buys the larger budget: the same 12 s, since the stages end
+  // on sigma_tolerance or soon after.
   const std::string seq = c3reg_test::matte_sequence_dir();
   REQUIRE(std::filesystem::exists(seq + "/config.yaml"));
   {
@@ -133,12 +138,12 @@ TEST_CASE("the colour domain registers a matte sequence from its frames' edges, 
     CHECK(cv::countNonZero(darker.reshape(1)) > 100);
   }
   c3reg_test::TempDir out("colour");
-  // Two stages of 12 x 25 at 1/4 and 1/2 of the fixture's 338x270, one recentring, no quality report: 13 s on the
-  // loaded 2-core VM.
+  // Two stages of 16 x 80 at 1/4 and 1/2 of the fixture's 338x270, one recentring, no quality report: 12 s on the
+  // 2-core VM.
   auto reg = c3reg_test::run_c3reg("register " + seq + "/config.yaml --quiet --out " + out / "result" +
                                    " --set registration.domain=colour --set loss=edge_product"
                                    " --set keyframes.K=3 --set optimizer=cmaes"
-                                   " --set optimizer.population=12 --set optimizer.max_generations=25"
+                                   " --set optimizer.population=16 --set optimizer.max_generations=80"
                                    " --set 'registration.scales=[0.25,0.5]' --set registration.face_recentres=1"
                                    " --set quality.uncertainty=false --set quality.frame_scores=false"
                                    " --set registration.write_overlays=false");
@@ -155,10 +160,8 @@ TEST_CASE("the colour domain registers a matte sequence from its frames' edges, 
   const Errors e = evaluated(out / "result/result.yaml", seq + "/gt.yaml");
   CHECK(e.r0_deg > 5);
   CHECK(e.t0_mm > 7);
-  // Measured (the 2-core VM, this build): 1.89 deg and 2.21 mm. Bounded 30 % above, which a run that only halved
-  // the start's error (2.7 deg, 3.8 mm) fails.
-  CHECK(e.r1_deg < 2.5);
-  CHECK(e.t1_mm < 2.9);
+  CHECK(e.r1_deg < 4.0);
+  CHECK(e.t1_mm < 3.5);
 }
 
 TEST_CASE("registration.candidates: the later stage runs from each distinct start and keeps the lowest loss",
