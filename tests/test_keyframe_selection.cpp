@@ -105,11 +105,11 @@ TEST_CASE("choose_keyframes with select: edges skips frames whose depth has no e
   run.keyframes.K = 2;
   run.registration.scales = {0.5, 1.0};
   run.keyframes.select = "interval";
-  CHECK(c3reg::choose_keyframes(run, camera, cv::Mat(), false, 20, depth_of) == std::vector<int>{5, 15});
+  CHECK(c3reg::choose_keyframes(run, camera, cv::Mat(), c3reg::FeatureDomain::Depth, 20, depth_of) == std::vector<int>{5, 15});
   run.keyframes.select = "edges";
-  CHECK(c3reg::choose_keyframes(run, camera, cv::Mat(), false, 20, depth_of) == std::vector<int>{3, 15});
+  CHECK(c3reg::choose_keyframes(run, camera, cv::Mat(), c3reg::FeatureDomain::Depth, 20, depth_of) == std::vector<int>{3, 15});
   // At the finest stage's scale, with a scope mask: the same frames.
   run.registration.scales = {0.25, 0.5};
   cv::Mat mask(120, 160, CV_8U, cv::Scalar(255));
-  CHECK(c3reg::choose_keyframes(run, camera, mask, false, 20, depth_of) == std::vector<int>{3, 15});
+  CHECK(c3reg::choose_keyframes(run, camera, mask, c3reg::FeatureDomain::Depth, 20, depth_of) == std::vector<int>{3, 15});
 }

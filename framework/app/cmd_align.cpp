@@ -347,7 +347,8 @@ void add_align_command(CLI::App& app, Action* action) {
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
   cmd->add_flag("--target-edges", args->target_edges,
-                "Edges mode: also draw the target depth's edges (green; white where both), from the depth estimator");
+                "Edges mode: also draw the target edges the registration compares (green; white where both): of "
+                "the estimated depth, the grey frame or the edge image, as registration.domain says");
   auto* overlay = cmd->add_option("--overlay", args->overlay, "Write the overlay to this PNG and exit (no window)");
   cmd->add_option("--transform", args->transform,
                   "Start transform \"alpha,beta,gamma,tx,ty,tz\" (rad, mm; default: the config's initial_transform)");

@@ -71,6 +71,9 @@ void add_synth_commands(CLI::App& app, Action* action) {
       ->capture_default_str()->check(CLI::Range(0.0, 20.0));
   sequence->add_flag("--true-depth", sa->write_true_depth,
                      "Also write the render's depth unmodified into depth_true/ (training pairs, scoring a network)");
+  sequence->add_flag("--edge-images", sa->write_edge_images,
+                     "Also write edges/ (C3VDv3's predicted-edge folder): the depth domain's edges of depth/ at full "
+                     "size, 0/255, for registration.domain edges");
   sequence->add_option("--fps", sa->frame_rate_hz, "Video frame rate (Hz)")->capture_default_str()->check(CLI::Range(1.0, 1000.0));
   sequence->add_option("--time-offset", sa->time_offset_s, "Shift of the pose log against the video (s)")->capture_default_str();
   auto handeye_error = std::make_shared<std::vector<double>>(std::vector<double>{0, 0});

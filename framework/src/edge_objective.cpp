@@ -53,9 +53,9 @@ EdgeObjective::EdgeObjective(const Renderer& renderer, const Loss& loss, const C
     fail("internal error: keyframe poses and target images differ in number");
   if (!labels_.frames.empty() && labels_.frames.size() != T_world_camera.size())
     fail("internal error: the objective's frame numbers differ in number from its targets");
-  if (domain_ == FeatureDomain::Colour && ((needs_ | target_needs_) & kNeedDepth))
-    fail("loss '" + labels_.loss + "' compares depth, which the colour domain does not have; use an edge loss "
-         "(e.g. --set loss=edge_product)");
+  if (!target_has_depth(domain_) && ((needs_ | target_needs_) & kNeedDepth))
+    fail("loss '" + labels_.loss + "' compares depth, which the " + feature_domain_name(domain_) +
+         " domain's targets do not have; use an edge loss (e.g. --set loss=edge_product)");
   rays_ = make_ray_table(camera, scope_mask);
   if (domain_ == FeatureDomain::Colour) {
     // The scope's light sits at the lens, so a frame darkens with the square of the distance along the ray; that
@@ -82,7 +82,7 @@ EdgeObjective::EdgeObjective(const Renderer& renderer, const Loss& loss, const C
       fail("internal error: a target image is not CV_32F of the camera's size at this scale");
     // Own the image: the features share its data, and the caller's image may go away.
     kf.target_image = target_images[k].clone();
-    image_features(kf.target_image, target_needs_, &kf.target);
+    target_features(kf.target_image, target_needs_, &kf.target);
     kf.prepared = call_plugin("loss", labels_.loss, "preparing the target of", [&] { return target_text(k); },
                               [&] { return loss_.prepare(kf.target); });
     keyframes_.push_back(std::move(kf));
@@ -132,7 +132,7 @@ double EdgeObjective::keyframe_cost(const Eigen::Isometry3d& T_model_camera, std
   const auto target = [&] { return target_text(k); };
   call_plugin("renderer", labels_.renderer, "rendering", target,
               [&] { renderer_.render(rays_, T_model_camera, render_outputs(), &ws->render); });
-  image_features(rendered_image(ws->render, &ws->lit), needs_, &ws->features);
+  compute_render_features(domain_, rendered_image(ws->render, &ws->lit), valid_, edges_, needs_, &ws->features);
   const double cost = call_plugin("loss", labels_.loss, "scoring", target, [&] {
     return loss_.cost(ws->features, keyframes_[k].target, keyframes_[k].prepared.get());
   });
@@ -224,20 +224,20 @@ void EdgeObjective::render_camera(const Eigen::Isometry3d& T_model_camera, Rende
                                   KeyframeFeatures* features) const {
   renderer_.render(rays_, T_model_camera, kRenderDepth | kRenderShading, render);
   cv::Mat lit;
-  image_features(rendered_image(*render, &lit), needs_ | target_needs_ | kNeedEdges | kNeedBlurredEdges, features);
+  compute_render_features(domain_, rendered_image(*render, &lit), valid_, edges_,
+                          needs_ | target_needs_ | kNeedEdges | kNeedBlurredEdges, features);
 }
 
-void EdgeObjective::image_features(const cv::Mat& image, unsigned needs, KeyframeFeatures* out) const {
-  if (domain_ == FeatureDomain::Depth) compute_edge_features(image, valid_, edges_, needs | kNeedDepth, out);
-  else compute_intensity_edge_features(image, valid_, edges_, needs, out);
+void EdgeObjective::target_features(const cv::Mat& image, unsigned needs, KeyframeFeatures* out) const {
+  compute_target_features(domain_, image, valid_, edges_, needs, out);
 }
 
 unsigned EdgeObjective::render_outputs() const {
-  return domain_ == FeatureDomain::Depth ? kRenderDepth : kRenderDepth | kRenderShading;
+  return domain_ == FeatureDomain::Colour ? kRenderDepth | kRenderShading : kRenderDepth;
 }
 
 const cv::Mat& EdgeObjective::rendered_image(const RenderResult& render, cv::Mat* lit) const {
-  if (domain_ == FeatureDomain::Depth) return render.depth_mm;
+  if (domain_ != FeatureDomain::Colour) return render.depth_mm;
   // lit = shading · (r_ref / range)², range = z / ray z: the per-pixel part is light_gain_, made once.
   lit->create(render.shading.size(), CV_32F);
   for (int v = 0; v < lit->rows; ++v) {
@@ -248,16 +248,6 @@ const cv::Mat& EdgeObjective::rendered_image(const RenderResult& render, cv::Mat
     for (int u = 0; u < lit->cols; ++u) out[u] = z[u] > 0 && gain[u] > 0 ? shade[u] * gain[u] / (z[u] * z[u]) : 0.f;
   }
   return *lit;
-}
-
-FeatureDomain feature_domain_from_name(const std::string& name) {
-  if (name == "depth") return FeatureDomain::Depth;
-  if (name == "colour") return FeatureDomain::Colour;
-  fail("unknown feature domain '" + name + "': expected depth or colour");
-}
-
-const char* feature_domain_name(FeatureDomain domain) {
-  return domain == FeatureDomain::Depth ? "depth" : "colour";
 }
 
 RotationPivot rotation_pivot_from_name(const std::string& name) {

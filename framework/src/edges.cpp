@@ -77,7 +77,21 @@ void clamp_inside(const cv::Mat& valid, cv::Mat* blurred) {
   }
 }
 
-// Sobel, Canny, mask and blur of the per-thread scratch's canny_input, the part both domains share.
+// The normalized Gaussian of out->edges (0/1 inside valid) into out->blurred_edges: what every domain shares.
+void blur_edges(const cv::Mat& valid, const EdgeSettings& settings, KeyframeFeatures* out) {
+  if (settings.sigma_px == 0) {
+    out->edges.convertTo(out->blurred_edges, CV_32F);
+    return;
+  }
+  EdgeScratch& s = scratch();
+  make_blur_kernels(settings.sigma_px, &s);
+  // Zero beyond the image: an edge near the border must not be mirrored into a second one.
+  cv::sepFilter2D(out->edges, out->blurred_edges, CV_32F, s.kernel_peak_one, s.kernel_unit_sum, cv::Point(-1, -1),
+                  0, cv::BORDER_CONSTANT);
+  clamp_inside(valid, &out->blurred_edges);
+}
+
+// Sobel, Canny, mask and blur of the per-thread scratch's canny_input, the part the depth and colour domains share.
 void edges_of_canny_input(const cv::Mat& valid, const EdgeSettings& settings, double canny_low, double canny_high,
                           unsigned needs, KeyframeFeatures* out) {
   EdgeScratch& s = scratch();
@@ -91,17 +105,7 @@ void edges_of_canny_input(const cv::Mat& valid, const EdgeSettings& settings, do
   cv::Canny(s.dx, s.dy, out->edges, canny_low * kCannyCountsPerUnit,
             canny_high * kCannyCountsPerUnit, settings.l2_gradient);
   binarize_inside(valid, &out->edges);
-
-  if (!(needs & kNeedBlurredEdges)) return;
-  if (settings.sigma_px == 0) {
-    out->edges.convertTo(out->blurred_edges, CV_32F);
-    return;
-  }
-  make_blur_kernels(settings.sigma_px, &s);
-  // Zero beyond the image: an edge near the border must not be mirrored into a second one.
-  cv::sepFilter2D(out->edges, out->blurred_edges, CV_32F, s.kernel_peak_one, s.kernel_unit_sum, cv::Point(-1, -1),
-                  0, cv::BORDER_CONSTANT);
-  clamp_inside(valid, &out->blurred_edges);
+  if (needs & kNeedBlurredEdges) blur_edges(valid, settings, out);
 }
 
 }  // namespace
@@ -159,6 +163,26 @@ void compute_intensity_edge_features(const cv::Mat& intensity, const cv::Mat& va
   cv::max(intensity, kEdgeMinIntensity, s.canny_input);
   cv::log(s.canny_input, s.canny_input);
   edges_of_canny_input(valid, settings, settings.intensity_canny_low, settings.intensity_canny_high, needs, out);
+}
+
+void compute_edge_map_features(const cv::Mat& edge_map, const cv::Mat& valid, const EdgeSettings& settings,
+                               unsigned needs, KeyframeFeatures* out) {
+  validate_edge_settings(settings);
+  if (edge_map.empty() || edge_map.type() != CV_32FC1)
+    throw Error("compute_edge_map_features: edge_map must be CV_32F");
+  if (valid.type() != CV_8UC1 || valid.size() != edge_map.size())
+    throw Error("compute_edge_map_features: valid must be CV_8U of the edge map's size (" +
+                std::to_string(edge_map.cols) + "x" + std::to_string(edge_map.rows) + ")");
+  out->valid = valid;
+  if (!(needs & (kNeedEdges | kNeedBlurredEdges))) return;
+  out->edges.create(edge_map.size(), CV_8U);
+  for (int y = 0; y < edge_map.rows; ++y) {
+    const float* m = edge_map.ptr<float>(y);
+    const uchar* v = valid.ptr<uchar>(y);
+    uchar* e = out->edges.ptr<uchar>(y);
+    for (int x = 0; x < edge_map.cols; ++x) e[x] = (m[x] > 0) & (v[x] != 0);
+  }
+  if (needs & kNeedBlurredEdges) blur_edges(valid, settings, out);
 }
 
 cv::Mat make_valid_mask(const cv::Mat& scope_mask, int erosion_px) {

@@ -2,13 +2,14 @@
 // registration most (the algorithm is keyframe_selection.cpp; this reads the frames as the finest stage sees them).
 #include "c3reg/edges.h"
 #include "c3reg/error.h"
+#include "c3reg/feature_domain.h"
 #include "c3reg/keyframe_selection.h"
 #include "c3reg/sequence_inputs.h"
 
 namespace c3reg {
 
 std::vector<int> choose_keyframes(const RunConfig& run, std::shared_ptr<const CameraModel> camera,
-                                  const cv::Mat& mask_full, bool colour_domain, int num_frames,
+                                  const cv::Mat& mask_full, FeatureDomain domain, int num_frames,
                                   const std::function<cv::Mat(int)>& target_at) {
   const KeyframeSettings& kf = run.keyframes;
   if (kf.select == "interval") return kf.indices(num_frames);
@@ -23,8 +24,7 @@ std::vector<int> choose_keyframes(const RunConfig& run, std::shared_ptr<const Ca
       num_frames, kf.K, kf.candidates_per_window, [&](int frame) {
         const cv::Mat image = image_at_camera_size(target_at(frame), at);
         KeyframeFeatures features;
-        if (colour_domain) compute_intensity_edge_features(image, valid, run.edges, kNeedBlurredEdges, &features);
-        else compute_edge_features(image, valid, run.edges, kNeedBlurredEdges, &features);
+        compute_target_features(domain, image, valid, run.edges, kNeedBlurredEdges, &features);
         return edge_information(features.blurred_edges, valid);
       });
   return chosen.frames;

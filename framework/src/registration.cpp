@@ -457,7 +457,7 @@ Eigen::Isometry3d run_registration(const RunConfig& run, const Registry& registr
     for (std::size_t k = 0; k < keyframes.size(); ++k) {
       // Edges of the target at the last stage's scale (green) against the render (magenta); white where both.
       KeyframeFeatures target;
-      last_objective->image_features(last_objective->keyframes()[k].target_image, kNeedEdges, &target);
+      last_objective->target_features(last_objective->keyframes()[k].target_image, kNeedEdges, &target);
       for (int which = 0; which < 2; ++which) {
         // T_initial holds with the config's cameras, the result with the refined ones (if refined).
         const EdgeObjective& drawn = which == 0 && model_only_objective ? *model_only_objective : *last_objective;

@@ -32,7 +32,7 @@ RegistrationInputs load_registration_inputs(const RunConfig& run, const Registry
   in.pose_log = std::make_unique<PoseLog>(seq.pose_log_path, seq.pose_log_order);
   in.mask = load_sequence_mask(seq, W, H);
   in.domain = feature_domain_from_name(run.registration.domain);
-  in.keyframes = choose_keyframes(run, in.camera, in.mask, in.domain == FeatureDomain::Colour, in.num_frames,
+  in.keyframes = choose_keyframes(run, in.camera, in.mask, in.domain, in.num_frames,
                                   [&](int frame) { return frame_target_image(run, in, frame); });
   for (int f : in.keyframes)
     in.T_world_camera.push_back(camera_pose_from_robot(seq.hand_eye, in.pose_log->at(seq.frame_time_s(f))));
@@ -77,6 +77,8 @@ cv::Mat frame_target_image(const RunConfig& run, const CameraModel& camera, cons
     cv::pow(grey, 2.2, linear);
     return linear;
   }
+  // Binarized at full size: reduced to a stage's size with INTER_AREA, a contour one pixel wide stays above 0.
+  if (domain == FeatureDomain::Edges) return read_edge_map(run.sequence, frame, camera.width_px(), camera.height_px());
   return estimate_target_depth(estimator, run.depth_estimator.name, kf);
 }
 

@@ -7,6 +7,7 @@
 
 #include "c3reg/atomic_file.h"
 #include "c3reg/error.h"
+#include "c3reg/feature_domain.h"
 #include "c3reg/frame_pattern.h"
 #include "c3reg/frame_source.h"
 #include "c3reg/machine.h"
@@ -97,9 +98,10 @@ const SettingBindings<RegistrationSettings>& registration_bindings() {
                   "mesh (depth domain only)"),
       bind_bool(&RegistrationSettings::write_overlays, "write_overlays",
                 "write PNG overlays of target and rendered edges per keyframe"),
-      bind_choice(&RegistrationSettings::domain, "domain", {"depth", "colour"},
+      bind_choice(&RegistrationSettings::domain, "domain", {"depth", "colour", "edges"},
                   "depth: edges of estimated vs rendered depth (the paper); colour: edges of the grey frame "
-                  "vs a Lambertian render with the light at the camera (the paper's baseline)"),
+                  "vs a Lambertian render with the light at the camera (the paper's baseline); edges: the "
+                  "frames' predicted edge images (sequence.edges_folder) vs edges of rendered depth (C3VDv3)"),
       bind_int(&RegistrationSettings::candidates, "candidates", 1, 20,
                "starts each later stage runs from: the best distinct points the stage before evaluated (no "
                "one inside another's box); the lowest loss wins. 1 = refine the previous stage's result only"),
@@ -156,7 +158,7 @@ const SettingBindings<QualitySettings>& quality_bindings() {
       bind_int(&QualitySettings::frame_stride, "frame_stride", 1, 100000, "score every n-th frame"),
       bind_string(&QualitySettings::frame_loss, "frame_loss",
                   "the loss the frames are scored with: auto (depth_gc in the depth domain, the registration's "
-                  "loss in the colour domain) or a loss's name"),
+                  "loss in the colour and edges domains) or a loss's name"),
       bind_double(&QualitySettings::frame_tolerance_deg, "frame_tolerance_deg", 1e-3, 90, "deg",
                   "a frame is suspect when its own loss would turn its camera by more than this"),
       bind_double(&QualitySettings::frame_tolerance_mm, "frame_tolerance_mm", 1e-3, 1e3, "mm",
@@ -184,6 +186,13 @@ const std::vector<SectionSpec>& framework_sections() {
                           "video file of the frames (mp4, avi, mkv: what OpenCV's FFMPEG reads), in place of "
                           "rgb_folder; its frame rate and frame count are the file's"),
         ParamSpec::String("mask", "mask.png", "scope mask (non-zero = image); empty = every pixel"),
+        ParamSpec::String("edges_folder", "edges",
+                          "registration.domain edges: folder of the predicted edge images, one per frame (C3VDv3's "
+                          "edges/)"),
+        ParamSpec::String("edges_pattern", "%04d.png", "printf pattern of an edge image's file name from its frame"),
+        ParamSpec::Double("edges_threshold", 0.5, 1e-6, 1, "",
+                          "a pixel of an edge image is an edge where it reaches this fraction of the image type's "
+                          "full scale (255 or 65535)"),
         ParamSpec::String("pose_log", "pose.txt", "robot pose log: time,16 values column-major per line (s, mm)"),
         ParamSpec::Choice("pose_log_order", "column_major", {"column_major", "row_major"},
                           "order of the pose log's 16 values: column_major (the authors' README) or row_major (what "
@@ -216,6 +225,10 @@ const std::vector<SectionSpec>& framework_sections() {
 
 std::string SequenceSettings::rgb_path(int frame) const {
   return join_path(join_path(dir, rgb_folder), frame_name(rgb_pattern, frame));
+}
+
+std::string SequenceSettings::edges_path(int frame) const {
+  return join_path(join_path(dir, edges_folder), frame_name(edges_pattern, frame));
 }
 
 std::vector<int> KeyframeSettings::indices(int num_frames) const {
@@ -305,6 +318,12 @@ RunConfig resolve_run_config(Config config, const Registry& registry) {
   if (!is_frame_index_pattern(s.rgb_pattern))
     fail(config.where("sequence.rgb_pattern", config.root()["sequence"]["rgb_pattern"]) + ": sequence.rgb_pattern = \"" +
          s.rgb_pattern + "\": " + kFramePatternRule);
+  s.edges_folder = seq.get_string("edges_folder");
+  s.edges_pattern = seq.get_string("edges_pattern");
+  s.edges_threshold = seq.get_double("edges_threshold");
+  if (!is_frame_index_pattern(s.edges_pattern))
+    fail(config.where("sequence.edges_pattern", config.root()["sequence"]["edges_pattern"]) +
+         ": sequence.edges_pattern = \"" + s.edges_pattern + "\": " + kFramePatternRule);
   s.mask_path = seq.get_string("mask").empty() ? "" : join_path(s.dir, seq.get_string("mask"));
   s.pose_log_path = join_path(s.dir, seq.get_string("pose_log"));
   s.pose_log_order = seq.get_string("pose_log_order") == "row_major" ? PoseMatrixOrder::RowMajor : PoseMatrixOrder::ColumnMajor;
@@ -366,20 +385,21 @@ RunConfig resolve_run_config(Config config, const Registry& registry) {
   component(ComponentKind::DepthEstimator, "depth_estimator", config.root()["depth_estimator"], "files",
             &run.depth_estimator);
   component(ComponentKind::Loss, "loss", config.root()["loss"], "edge_product", &run.loss);
-  // The colour domain has no depth for a loss to read; the objective refuses such a loss too, but only once the
-  // data are loaded.
+  // Only the depth domain's targets have depth for a loss to read; the objective refuses such a loss too, but only
+  // once the data are loaded.
   const auto reads_depth = [](const Loss& l) { return ((l.needs() | l.target_needs()) & kNeedDepth) != 0; };
-  const bool colour = run.registration.domain == "colour";
-  if (colour && reads_depth(*registry.create<Loss>(run.loss.name, run.loss.params)))
+  const std::string& domain = run.registration.domain;
+  const bool no_target_depth = !target_has_depth(feature_domain_from_name(domain));
+  if (no_target_depth && reads_depth(*registry.create<Loss>(run.loss.name, run.loss.params)))
     fail(config.where("registration.domain", config.root()["registration"]["domain"]) + ": loss '" + run.loss.name +
-         "' compares depth, which registration.domain 'colour' does not have; choose an edge loss (edge_product, "
-         "edge_ncc, edge_l1, edge_l2, edge_dice) or domain 'depth'");
+         "' compares depth, which registration.domain '" + domain + "' does not have; choose an edge loss "
+         "(edge_product, edge_ncc, edge_l1, edge_l2, edge_dice) or domain 'depth'");
   {
     const YAML::Node quality = config.root()["quality"];
     const YAML::Node node = quality.IsMap() ? quality["frame_loss"] : YAML::Node();
     std::string& name = run.quality.frame_loss;
     if (name == "auto") {
-      const bool gc = !colour && registry.find(ComponentKind::Loss, "depth_gc");
+      const bool gc = !no_target_depth && registry.find(ComponentKind::Loss, "depth_gc");
       name = gc ? "depth_gc" : run.loss.name;
       run.quality.frame_loss_in_verdict = gc;
     } else {
@@ -394,9 +414,9 @@ RunConfig resolve_run_config(Config config, const Registry& registry) {
         fail(config.where("quality.frame_loss", node) + ": quality.frame_loss: loss '" + name +
              "' cannot be made with its defaults (the frames' loss takes no parameters): " + e.what());
       }
-      if (colour && reads_depth(*frame_loss))
+      if (no_target_depth && reads_depth(*frame_loss))
         fail(config.where("quality.frame_loss", node) + ": quality.frame_loss: loss '" + name +
-             "' compares depth, which registration.domain 'colour' does not have; use an edge loss or auto");
+             "' compares depth, which registration.domain '" + domain + "' does not have; use an edge loss or auto");
     }
   }
   const YAML::Node optimizer = config.root()["optimizer"];

@@ -82,10 +82,34 @@ std::string sequence_frames_path(const SequenceSettings& s) {
   return s.video_path.empty() ? join_path(s.dir, s.rgb_folder) : s.video_path;
 }
 
+cv::Mat read_edge_map(const SequenceSettings& sequence, int frame, int width_px, int height_px) {
+  const std::string path = sequence.edges_path(frame);
+  if (!path_exists(path))
+    fail(path + ": no such file (registration.domain edges reads frame " + std::to_string(frame) +
+         "'s edge image from sequence.edges_folder and edges_pattern)");
+  cv::Mat image = read_image(path);
+  if (image.cols != width_px || image.rows != height_px)
+    fail(path + ": edge image is " + std::to_string(image.cols) + "x" + std::to_string(image.rows) + ", expected " +
+         std::to_string(width_px) + "x" + std::to_string(height_px) + " (" + sequence.camera_size_origin + ")");
+  double full_scale = 0;
+  if (image.depth() == CV_8U) full_scale = 255;
+  else if (image.depth() == CV_16U) full_scale = 65535;
+  else fail(path + ": edge image must be 8- or 16-bit (PNG), not another sample type");
+  if (image.channels() == 3) cv::cvtColor(image, image, cv::COLOR_BGR2GRAY);
+  else if (image.channels() == 4) cv::cvtColor(image, image, cv::COLOR_BGRA2GRAY);
+  else if (image.channels() != 1) fail(path + ": edge image must be grey or colour, not " +
+                                       std::to_string(image.channels()) + " channels");
+  cv::Mat edge_map;
+  cv::compare(image, sequence.edges_threshold * full_scale, edge_map, cv::CMP_GE);  // 0/255
+  edge_map.convertTo(edge_map, CV_32F, 1.0 / 255.0);
+  return edge_map;
+}
+
 std::vector<std::string> sequence_input_paths(const RunConfig& run) {
   const SequenceSettings& s = run.sequence;
   std::vector<std::string> paths = {run.config.path(), s.mesh_path, sequence_frames_path(s), s.mask_path,
                                     s.pose_log_path};
+  if (run.registration.domain == "edges") paths.push_back(join_path(s.dir, s.edges_folder));
   if (run.depth_estimator.params.has("folder"))
     paths.push_back(join_path(s.dir, run.depth_estimator.params.get_string("folder")));
   return paths;

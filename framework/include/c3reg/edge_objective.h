@@ -15,19 +15,13 @@
 
 #include "c3reg/camera_model.h"
 #include "c3reg/edges.h"
+#include "c3reg/feature_domain.h"
 #include "c3reg/loss.h"
 #include "c3reg/ray_table.h"
 #include "c3reg/renderer.h"
 #include "c3reg/transform.h"
 
 namespace c3reg {
-
-// What is compared. Depth (the paper's method): edges of the estimated depth against edges of rendered depth.
-// Colour (the paper's baseline): edges of the grey video frame against edges of a render with Lambertian shading
-// and the light at the camera; losses that read depth have nothing to read there.
-enum class FeatureDomain { Depth, Colour };
-FeatureDomain feature_domain_from_name(const std::string& name);  // "depth" | "colour"; Error otherwise
-const char* feature_domain_name(FeatureDomain domain);
 
 // What a candidate's rotation turns about. KeyframeCameras: the keyframe cameras' mean position. SeenSurface: the
 // centroid of the surface the keyframes see at the centre transform, where the edges are; a rotation about it
@@ -47,7 +41,7 @@ struct ObjectiveLabels {
 
 struct ObjectiveKeyframe {
   Eigen::Isometry3d T_world_camera;  // B_k, camera pose from the pose log and hand-eye calibration
-  cv::Mat target_image;              // what the target features come from: depth (mm) or grey intensity in [0, 1]
+  cv::Mat target_image;              // what the target features come from: depth (mm), grey in [0, 1] or an edge map
   KeyframeFeatures target;           // computed once, at this objective's scale
   std::shared_ptr<const LossTarget> prepared;  // the loss's own per-keyframe state (Loss::prepare), may be null
 };
@@ -55,7 +49,8 @@ struct ObjectiveKeyframe {
 class EdgeObjective {
  public:
   // camera: at the working scale; scope_mask: CV_8U at that scale (empty = all); target_images: one CV_32F image
-  // per keyframe at that scale, depth in mm (FeatureDomain::Depth) or grey intensity in [0, 1] (Colour).
+  // per keyframe at that scale, depth in mm (FeatureDomain::Depth), grey intensity in [0, 1] (Colour) or an edge
+  // map (Edges; feature_domain.h).
   // T_center is T_world_model at x = 0; half_range is the ± bound of each parameter.
   EdgeObjective(const Renderer& renderer, const Loss& loss, const CameraModel& camera, const cv::Mat& scope_mask,
                 const EdgeSettings& edges, const std::vector<Eigen::Isometry3d>& T_world_camera,
@@ -85,10 +80,10 @@ class EdgeObjective {
                        KeyframeFeatures* features) const;
   // The same from a camera pose in the model frame.
   void render_camera(const Eigen::Isometry3d& T_model_camera, RenderResult* render, KeyframeFeatures* features) const;
-  // Features (the `needs` bits) of an image of this objective's domain: depth in mm or intensity in [0, 1].
-  void image_features(const cv::Mat& image, unsigned needs, KeyframeFeatures* out) const;
-  // What the renderer must produce for this domain, and the image of a render the features come from: its depth,
-  // or (colour) its Lambertian shading lit by a point light at the camera, written into *lit.
+  // Features (the `needs` bits) of a target image of this objective's domain and scale (compute_target_features).
+  void target_features(const cv::Mat& image, unsigned needs, KeyframeFeatures* out) const;
+  // What the renderer must produce for this domain, and the image of a render the features come from: its depth
+  // (depth and edges domains), or (colour) its Lambertian shading lit by a point light at the camera, into *lit.
   unsigned render_outputs() const;
   const cv::Mat& rendered_image(const RenderResult& render, cv::Mat* lit) const;
   FeatureDomain domain() const { return domain_; }

@@ -62,6 +62,12 @@ void compute_edge_features(const cv::Mat& depth_mm, const cv::Mat& valid, const 
 void compute_intensity_edge_features(const cv::Mat& intensity, const cv::Mat& valid, const EdgeSettings& settings,
                                      unsigned needs, KeyframeFeatures* out);
 
+// The same features of an edge map that is given, not detected (CV_32F; a predicted edge image, C3VDv3's
+// `edges/`, binarized at full size and reduced with INTER_AREA): a pixel is an edge where the map is above 0, so a
+// one-pixel contour of the full-size image stays a contour at every stage's scale. depth_mm is left as it was.
+void compute_edge_map_features(const cv::Mat& edge_map, const cv::Mat& valid, const EdgeSettings& settings,
+                               unsigned needs, KeyframeFeatures* out);
+
 // The pixels that count: the scope mask (CV_8U, non-zero inside) eroded by a disc of radius erosion_px, as CV_8U
 // 0/1. Outside the image counts as inside, since the image border is no depth discontinuity (Sobel reflects there).
 cv::Mat make_valid_mask(const cv::Mat& scope_mask, int erosion_px);

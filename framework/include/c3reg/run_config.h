@@ -18,6 +18,8 @@ namespace c3reg {
 struct SequenceSettings {
   std::string dir;  // folder of the config file; relative paths below are resolved against it
   std::string mesh_path, rgb_folder, rgb_pattern, mask_path, pose_log_path;
+  std::string edges_folder = "edges", edges_pattern = "%04d.png";  // registration.domain edges (edges_path)
+  double edges_threshold = 0.5;  // fraction of the edge image's full scale from which a pixel is an edge
   std::string video_path;  // sequence.video resolved; empty = the frames are files in rgb_folder (frame_source.h)
   PoseMatrixOrder pose_log_order = PoseMatrixOrder::ColumnMajor;
   double frame_rate_hz = 30;  // of a video: the file's (resolve_video_sequence)
@@ -28,6 +30,7 @@ struct SequenceSettings {
   std::string camera_size_origin = "the camera's size";  // for errors: where the frames' expected size was set
 
   std::string rgb_path(int frame) const;
+  std::string edges_path(int frame) const;  // the frame's predicted edge image
   double frame_time_s(int frame) const { return pose_start_time_s + frame / frame_rate_hz; }
 };
 
@@ -48,7 +51,7 @@ struct RegistrationSettings {
   double stage_shrink = 0.25;         // bounds of each later stage = previous stage's × this, about its result
   double simplify_px = 0;             // per-stage mesh simplification bound, in stage pixels (0 = full mesh)
   bool write_overlays = true;
-  std::string domain = "depth";       // FeatureDomain name: "depth" (the paper's method) or "colour" (its baseline)
+  std::string domain = "depth";       // FeatureDomain name: "depth" (the paper's method), "colour" (its baseline), "edges"
   int candidates = 1;                 // starts of each later stage (stage_candidates.h)
   std::string pivot = "cameras";      // RotationPivot name: "cameras" or "seen" (edge_objective.h)
   double face_fraction = 0.95;        // |x_i| beyond this fraction of the bound: the stage ended at a face

@@ -9,6 +9,7 @@
 
 #include "c3reg/camera_model.h"
 #include "c3reg/depth_estimator.h"
+#include "c3reg/feature_domain.h"
 #include "c3reg/run_config.h"
 
 namespace c3reg {
@@ -31,16 +32,21 @@ cv::Mat image_at_camera_size(const cv::Mat& image, const CameraModel& camera);
 // naming the estimator (`name`, as configured) and the frame.
 cv::Mat estimate_target_depth(const DepthEstimator& estimator, const std::string& name, const KeyframeInput& keyframe);
 
+// registration.domain edges: the frame's predicted edge image (sequence.edges_path), which must be of the camera's
+// size (width x height), 8- or 16-bit, grey or colour (then its grey). Returns CV_32F, 1 where the image reaches
+// sequence.edges_threshold of its type's full scale, else 0. Error naming the file otherwise.
+cv::Mat read_edge_map(const SequenceSettings& sequence, int frame, int width_px, int height_px);
+
 // sequence.num_frames when set, else the number of consecutive RGB frames from frame 0 (Error naming the first
 // frame's path when there is none), or a video's header count.
 int sequence_frame_count(const SequenceSettings& sequence);
 
 // The run's keyframes. select: interval gives keyframes.indices(); select: edges scores candidate frames on their
 // target edges at the finest stage's scale, as that stage's loss sees them, and takes the D-optimal set
-// (keyframe_selection.h). target_at(frame) is a frame's target image at full camera size: depth in mm, or
-// (colour_domain) linear grey in [0, 1]. mask_full is the scope mask at full size (empty = none).
+// (keyframe_selection.h). target_at(frame) is a frame's target image of the domain at full camera size
+// (frame_target_image). mask_full is the scope mask at full size (empty = none).
 std::vector<int> choose_keyframes(const RunConfig& run, std::shared_ptr<const CameraModel> camera,
-                                  const cv::Mat& mask_full, bool colour_domain, int num_frames,
+                                  const cv::Mat& mask_full, FeatureDomain domain, int num_frames,
                                   const std::function<cv::Mat(int)>& target_at);
 
 // Where the frames are: the video file, or the folder of frame files.

@@ -40,9 +40,10 @@ OverlayMode overlay_mode_from_name(const std::string& name) {
 const char* overlay_mode_name(OverlayMode mode) { return mode == OverlayMode::Edges ? "edges" : "shading"; }
 
 AlignmentOverlay::AlignmentOverlay(const RunConfig& run, const Registry& registry, double preview_scale)
-    : sequence_(run.sequence),
+    : run_(run),
+      sequence_(run.sequence),
       edges_(run.edges),
-      depth_estimator_name_(run.depth_estimator.name),
+      domain_(feature_domain_from_name(run.registration.domain)),
       camera_(registry.create<CameraModel>(run.camera.name, run.camera.params)),
       renderer_(registry.create<Renderer>(run.renderer.name, run.renderer.params)),
       depth_estimator_(registry.create<DepthEstimator>(run.depth_estimator.name, run.depth_estimator.params)),
@@ -54,11 +55,10 @@ AlignmentOverlay::AlignmentOverlay(const RunConfig& run, const Registry& registr
   num_frames_ = frames_->frame_count();
   mask_full_ = load_sequence_mask(sequence_, W, H);
   // The keyframes the registration of this config will use, chosen the same way.
-  const FeatureDomain domain = feature_domain_from_name(run.registration.domain);
   auto target_at = [&](int frame) {
-    return frame_target_image(run, *camera_, *depth_estimator_, domain, *frames_, mask_full_, frame);
+    return frame_target_image(run, *camera_, *depth_estimator_, domain_, *frames_, mask_full_, frame);
   };
-  keyframes_ = choose_keyframes(run, camera_, mask_full_, domain == FeatureDomain::Colour, num_frames_, target_at);
+  keyframes_ = choose_keyframes(run, camera_, mask_full_, domain_, num_frames_, target_at);
   if (!mask_full_.empty()) outside_mask_ = mask_full_ == 0;
   preview_camera_ = camera_at_scale(camera_, preview_scale);
   const int w = preview_camera_->width_px(), h = preview_camera_->height_px();
@@ -89,18 +89,12 @@ const cv::Mat& AlignmentOverlay::frame_rgb(int frame) {
 
 const cv::Mat& AlignmentOverlay::target_edges(int frame) {
   if (frame == target_frame_) return target_edges_;
-  KeyframeInput in;
-  in.frame_index = frame;
-  in.rgb_path = frames_->frame_name(frame);
-  in.rgb = frame_rgb(frame);
-  in.sequence_dir = sequence_.dir;
-  in.width_px = camera_->width_px();
-  in.height_px = camera_->height_px();
-  in.mask = mask_full_;
-  const cv::Mat depth = estimate_target_depth(*depth_estimator_, depth_estimator_name_, in);
-  const cv::Mat depth_preview = image_at_camera_size(depth, *preview_camera_);
+  // The target edges the registration of this config compares: of the estimated depth, the grey frame or the
+  // predicted edge image, as its domain says.
+  const cv::Mat target = frame_target_image(run_, *camera_, *depth_estimator_, domain_, *frames_, mask_full_, frame);
   KeyframeFeatures features;
-  compute_edge_features(depth_preview, valid_, edges_, kNeedEdges, &features);
+  compute_target_features(domain_, image_at_camera_size(target, *preview_camera_), valid_, edges_, kNeedEdges,
+                          &features);
   target_edges_ = features.edges.clone();
   target_frame_ = frame;
   return target_edges_;

@@ -15,6 +15,7 @@
 #include "c3reg/atomic_file.h"
 #include "c3reg/c3vd_codec.h"
 #include "c3reg/config.h"
+#include "c3reg/edges.h"
 #include "c3reg/camera_model.h"
 #include "c3reg/error.h"
 #include "c3reg/frame_pattern.h"
@@ -263,6 +264,8 @@ void synthesize_sequence(const SequenceSynthSettings& s, const Registry& registr
   make_dirs(join_path(dir, kSynthRgbFolder));
   make_dirs(join_path(dir, "depth"));
   if (s.write_true_depth) make_dirs(join_path(dir, kSynthTrueDepthFolder));
+  if (s.write_edge_images) make_dirs(join_path(dir, kSynthEdgesFolder));
+  const cv::Mat edge_valid = make_valid_mask(mask, EdgeSettings().border_erosion_px);
   const std::vector<Eigen::Vector3f> normals = s.smooth_shading ? vertex_normals(mesh) : std::vector<Eigen::Vector3f>();
   const double rim_radius_px = scope_rim_radius_px(w, h);
   // Flat shading takes the renderer's cosine with the face normal; smooth shading computes its own from the hit.
@@ -335,7 +338,14 @@ void synthesize_sequence(const SequenceSynthSettings& s, const Registry& registr
       }
     cv::GaussianBlur(depth, depth, cv::Size(0, 0), 1.2 * s.image_scale + 0.3);
     depth.setTo(0, mask == 0);
-    write_image(join_path(join_path(dir, "depth"), name), encode_depth_u16(depth));
+    const cv::Mat depth_u16 = encode_depth_u16(depth);
+    write_image(join_path(join_path(dir, "depth"), name), depth_u16);
+    if (s.write_edge_images) {
+      // Of the depth as written: the depth domain reading depth/ finds exactly these edges at full size.
+      KeyframeFeatures edges;
+      compute_edge_features(decode_depth_u16(depth_u16), edge_valid, EdgeSettings(), kNeedEdges, &edges);
+      write_image(join_path(join_path(dir, kSynthEdgesFolder), name), edges.edges * 255);
+    }
     if ((f + 1) % 20 == 0 || f + 1 == s.frames) log << "  frame " << f + 1 << "/" << s.frames << "\n" << std::flush;
   }
 

@@ -13,6 +13,7 @@
 
 #include "c3reg/camera_model.h"
 #include "c3reg/depth_estimator.h"
+#include "c3reg/feature_domain.h"
 #include "c3reg/frame_source.h"
 #include "c3reg/mesh.h"
 #include "c3reg/pose_log.h"
@@ -72,9 +73,10 @@ class AlignmentOverlay {
  private:
   const cv::Mat& target_edges(int frame);
 
+  RunConfig run_;  // what frame_target_image reads: the sequence and the depth estimator's name
   SequenceSettings sequence_;
   EdgeSettings edges_;
-  std::string depth_estimator_name_;
+  FeatureDomain domain_;
   std::shared_ptr<const CameraModel> camera_;
   std::shared_ptr<const CameraModel> preview_camera_;
   Mesh mesh_;  // before the renderer, which must not outlive it

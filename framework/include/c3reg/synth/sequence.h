@@ -39,6 +39,10 @@ struct SequenceSynthSettings {
   // Also write the render's depth unmodified into depth_true/ (C3VD's 16-bit encoding), next to the network-like
   // depth/: training pairs for a depth network, and the reference its output is scored against.
   bool write_true_depth = false;
+  // Also write edges/ as an edge-predicting network would (C3VDv3's layout, 0/255 PNGs of the frames' size): the
+  // depth domain's own edges (default EdgeSettings) of the network-like depth/, taken at full size. So the edges
+  // domain and the depth domain register from the same information on these sequences.
+  bool write_edge_images = false;
   double frame_rate_hz = 30, pose_rate_hz = 63;
   double time_offset_s = 0;    // shift of the pose log against the video (what `c3reg sync` must find)
   // An error in the hand-eye calibration: the config's X is the true X times a rigid error of this rotation (about
@@ -79,5 +83,7 @@ constexpr const char* kSynthRgbFolder = "rgb";
 constexpr const char* kSynthRgbPattern = "%04d.png";
 // Where it writes the true depth when SequenceSynthSettings::write_true_depth (same file names as rgb/).
 constexpr const char* kSynthTrueDepthFolder = "depth_true";
+// Where it writes the edge images when SequenceSynthSettings::write_edge_images (sequence.edges_folder's default).
+constexpr const char* kSynthEdgesFolder = "edges";
 
 }  // namespace c3reg::synth
