@@ -8,6 +8,8 @@
 # Usage: benchmarks/robustness.sh [BUILD_DIR] [OUT_DIR]
 #   SEEDS="1 2 3 4 5" MESHES="phantom transverse ascending" TRAJECTORIES="simple moderate complex"
 #   FRAMES=100 SCALE=0.5 JOBS=2 SET="--set ..." (extra register overrides) SHARED=<data/gca-colon>
+#   SYNTH="--edge-images" (extra synth sequence options; the sequences' folder names carry them, so sequences made
+#   without them are not reused)
 set -euo pipefail
 BUILD=${1:-build}
 OUT=${2:-$BUILD/robustness}
@@ -20,10 +22,12 @@ FRAMES=${FRAMES:-100}
 SCALE=${SCALE:-0.5}
 JOBS=${JOBS:-2}
 SET=${SET:-}
+SYNTH=${SYNTH:-}
+SYNTH_TAG=$(printf '%s' "$SYNTH" | tr -c 'a-zA-Z0-9.' '_')
 SHARED=${SHARED:-$(cd "$(dirname "$0")/.." && pwd)/data/gca-colon}
 mkdir -p "$OUT"
 C3REG=$(realpath "$C3REG")
-export C3REG WORK OUT FRAMES SCALE SET SHARED
+export C3REG WORK OUT FRAMES SCALE SET SHARED SYNTH SYNTH_TAG
 
 # One run: mesh kind, trajectory, seed -> one CSV row on stdout.
 one_run() {
@@ -35,10 +39,10 @@ one_run() {
     ascending) obj="$SHARED/ascending.obj" ;;
     *) echo "robustness: unknown mesh kind '$mesh'" >&2; return 1 ;;
   esac
-  local seq="$WORK/$mesh-$traj-${FRAMES}f-x$SCALE-seed$seed" run="$OUT/runs/$mesh-$traj-seed$seed"
+  local seq="$WORK/$mesh-$traj-${FRAMES}f-x$SCALE-seed$seed${SYNTH_TAG:+-$SYNTH_TAG}" run="$OUT/runs/$mesh-$traj-seed$seed"
   [ -f "$seq/gt.yaml" ] || "$C3REG" synth sequence --mesh "$obj" $centerline --trajectory "$traj" --frames "$FRAMES" \
       --scale "$SCALE" --seed "$seed" --texture heldout --perturb-rotation-deg 0,2.865 --perturb-translation-mm 0,4 \
-      --perturb-about seen --out "$seq" > /dev/null
+      --perturb-about seen $SYNTH --out "$seq" > /dev/null
   mkdir -p "$OUT/runs"
   if ! "$C3REG" register "$seq/config.yaml" --out "$run" --overwrite --quiet --set threads=1 $SET > "$run.log" 2>&1; then
     echo "$mesh,$traj,$seed,,,,,,,,,,failed,register exited non-zero (see $run.log)"; return 0
@@ -54,7 +58,7 @@ one_run() {
 export -f one_run
 
 bench_header
-echo "== robustness: meshes [$MESHES], trajectories [$TRAJECTORIES], seeds [$SEEDS], $FRAMES frames at scale $SCALE, $JOBS runs at a time${SET:+, overrides: $SET}"
+echo "== robustness: meshes [$MESHES], trajectories [$TRAJECTORIES], seeds [$SEEDS], $FRAMES frames at scale $SCALE, $JOBS runs at a time${SET:+, overrides: $SET}${SYNTH:+, synth: $SYNTH}"
 header="mesh,trajectory,seed,start_deg,start_mtre_mm,rotation_deg,translation_mm,mtre_mm,mtre_max_mm,max_error_in_sigma,within_3_sigma,wall_s,verdict,findings"
 for m in $MESHES; do for t in $TRAJECTORIES; do for s in $SEEDS; do echo "$m $t $s"; done; done; done |
   xargs -P "$JOBS" -L 1 bash -c 'one_run "$@"' _ > "$OUT/runs.unsorted"
