@@ -8,6 +8,9 @@ sequence:
                                # rgb_folder and rgb_pattern (give one or the other); frame_rate_hz and num_frames
                                # then come from the file (a frame_rate_hz given must agree with it within 0.1 %)
   mask: mask.png               # scope mask, non-zero = image ("" = every pixel)
+  edges_folder: edges          # registration.domain edges only: predicted edge images (C3VDv3's edges/), one per
+  edges_pattern: "%04d.png"    # frame, of the frames' size, 8- or 16-bit; a pixel is an edge from edges_threshold
+  edges_threshold: 0.5         # of the type's full scale
   pose_log: pose.txt           # robot log: time,16 values column-major (s, mm)
   pose_log_order: column_major # or row_major, the order the authors' PoseLog.cpp reads
   frame_rate_hz: 30
@@ -46,7 +49,8 @@ registration:
   pivot: cameras               # rotations turn about the keyframe cameras (cameras) or the surface they see (seen)
   simplify_px: 0               # >0: each stage renders a simplified mesh whose surfaces move by at most this many stage px
   write_overlays: true
-  domain: depth                # depth (estimated vs rendered depth, the paper) or colour (grey frames vs Lambertian renders)
+  domain: depth                # depth (estimated vs rendered depth, the paper), colour (grey frames vs Lambertian
+                               # renders) or edges (predicted edge images vs rendered depth's edges, C3VDv3)
   face_fraction: 0.95          # a stage result beyond this fraction of a bound ended at a face of its box
   face_recentres: 2            # such a stage is run again about its result, with the same bounds, up to this often
 quality:                       # the quality report in result.yaml (README: "The quality report")
@@ -57,7 +61,7 @@ quality:                       # the quality report in result.yaml (README: "The
                                # 0 = the loss's calibrated value (edge_product 0.2, depth_gc 0.1; others 0.2)
   frame_scores: true           # every frame scored at the result (frame_scores.csv, .png)
   frame_loss: auto             # auto = depth_gc in the depth domain (whose per-frame minimum stays at the truth),
-                               # the registration's loss in the colour domain; or a loss's name
+                               # the registration's loss in the colour and edges domains; or a loss's name
   frame_scale: 0.25
   frame_stride: 1
   frame_tolerance_deg: 0.5     # a frame is suspect when its own loss would turn its camera by more than this,
