@@ -202,3 +202,29 @@ TEST_CASE("pose log: a row-major log is read with pose_log_order row_major, and 
   REQUIRE_THROWS_WITH(PoseLog(broken, c3reg::PoseMatrixOrder::RowMajor),
                       Contains("not orthonormal") && !Contains("pose_log_order"));
 }
+
+TEST_CASE("pose log: lines of only 16 values are one pose a frame, at the frame rate given", "[pose_log]") {
+  // C3VDv3's PoseLog.cpp reads such a log: line n is frame n, at n / 29.97 s.
+  std::string text = "# three frames, no times\n";
+  for (int n = 0; n < 3; ++n) {
+    std::string line;
+    for (double v : c3reg::matrix_column_major(rz_deg(10.0 * n, Eigen::Vector3d(n, 0, 0))))
+      line += (line.empty() ? "" : ",") + c3reg::number_text(v, 17);
+    text += line + "\n";
+  }
+  const std::string path = write_text(text);
+  const PoseLog log(path, c3reg::PoseMatrixOrder::ColumnMajor, 29.97);
+  REQUIRE(log.times_s().size() == 3);
+  CHECK(log.times_s()[2] == 2 / 29.97);
+  CHECK(log.at(1 / 29.97).isApprox(rz_deg(10, Eigen::Vector3d(1, 0, 0)), 1e-12));
+  CHECK(log.at(1.5 / 29.97).translation().x() == Approx(1.5));
+  // Without a frame rate such a line is an error, as before.
+  CHECK_THROWS_WITH(PoseLog(path), Contains("pose.txt:2") && Contains("expected 17 values"));
+  // A log that mixes the two kinds names a line of each.
+  const std::string mixed = write_text(line_of(0, rz_deg(0)) + kIdentity16 + "\n");
+  CHECK_THROWS_WITH(PoseLog(mixed, c3reg::PoseMatrixOrder::ColumnMajor, 30),
+                    Contains("pose.txt:2") && Contains("with a time (line 1)") && Contains("without one (line 2)"));
+  const std::string bad = write_text(std::string(kIdentity16) + "\n1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,x\n");
+  CHECK_THROWS_WITH(PoseLog(bad, c3reg::PoseMatrixOrder::ColumnMajor, 30),
+                    Contains("pose.txt:2") && Contains("value 16 of 16 ('x') is not a number"));
+}

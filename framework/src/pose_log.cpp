@@ -32,7 +32,7 @@ bool is_missing_sample(const std::vector<std::string>& tokens) {
 
 }  // namespace
 
-PoseLog::PoseLog(const std::string& path, PoseMatrixOrder order) : path_(path) {
+PoseLog::PoseLog(const std::string& path, PoseMatrixOrder order, double untimed_frame_rate_hz) : path_(path) {
   const bool column_major = order == PoseMatrixOrder::ColumnMajor;
   // A log in the other order fails the rigidity check (its translation lands in the bottom row); say so.
   auto read_matrix = [&](int line_number, const std::vector<double>& m) {
@@ -62,15 +62,40 @@ PoseLog::PoseLog(const std::string& path, PoseMatrixOrder order) : path_(path) {
     previous_line = line_number;
     previous_time_s = time_s;
   };
+  int timed_line = 0, untimed_line = 0;  // the first line of each kind, to name both when a log mixes them
+  auto mixed = [&](int line_number) {
+    if (timed_line > 0 && untimed_line > 0)
+      fail_at(path, line_number,
+              "the log mixes lines with a time (line " + std::to_string(timed_line) + ") and lines of 16 matrix "
+              "values without one (line " + std::to_string(untimed_line) + "); give every line a time, or none");
+  };
   read_number_lines(
-      path, "pose log", kValuesPerLine, "time + 16 matrix entries, or time,missing",
+      path, "pose log", kValuesPerLine,
+      untimed_frame_rate_hz > 0 ? "time + 16 matrix entries, 16 matrix entries, or time,missing"
+                                : "time + 16 matrix entries, or time,missing",
       [&](int line_number, const std::vector<double>& values) {
+        if (timed_line == 0) timed_line = line_number;
+        mixed(line_number);
         check_time(line_number, values[0]);
         const std::vector<double> matrix(values.begin() + 1, values.end());
         poses_.push_back(read_matrix(line_number, matrix));
         times_s_.push_back(values[0]);
       },
       [&](int line_number, const std::vector<std::string>& tokens) {
+        if (untimed_frame_rate_hz > 0 && tokens.size() == 16) {
+          std::vector<double> matrix(16);
+          for (std::size_t k = 0; k < 16; ++k)
+            if (!parse_double(tokens[k], &matrix[k]))
+              fail_at(path, line_number,
+                      "value " + std::to_string(k + 1) + " of 16 ('" + tokens[k] + "') is not a number");
+          if (untimed_line == 0) untimed_line = line_number;
+          mixed(line_number);
+          const double time_s = static_cast<double>(poses_.size()) / untimed_frame_rate_hz;
+          check_time(line_number, time_s);
+          poses_.push_back(read_matrix(line_number, matrix));
+          times_s_.push_back(time_s);
+          return true;
+        }
         if (!is_missing_sample(tokens)) return false;
         double time_s = 0;
         if (!parse_double(tokens[0], &time_s))
@@ -98,6 +123,8 @@ Eigen::Isometry3d PoseLog::at(double time_s) const {
   if (upper == times_s_.end()) return poses_.back();
   const std::size_t i1 = static_cast<std::size_t>(upper - times_s_.begin());
   const std::size_t i0 = i1 - 1;
+  // At a sample's own time, the sample as it was read (the quaternion round trip below would move its last bits).
+  if (time_s == times_s_[i0]) return poses_[i0];
   const double w = (time_s - times_s_[i0]) / (times_s_[i1] - times_s_[i0]);
 
   const Eigen::Quaterniond q0(poses_[i0].linear()), q1(poses_[i1].linear());

@@ -3,6 +3,10 @@
 // 13-15 of the 16 are the translation. Commas or whitespace separate; blank lines and lines starting with '#'
 // are skipped. The log is sampled at keyframe times by interpolation.
 //
+// A line of only the 16 matrix values (C3VDv3's PoseLog.cpp reads those too) is the pose of the next video frame:
+// line n (from 0, counting pose lines only) is at time n / frame_rate_hz, when the log is read with a frame rate.
+// One log is all timed or all untimed.
+//
 // A tracker that lost the sensor (an EM tracker in the paper's screening videos) writes the sample's time with
 // `missing` (`time,missing`, any case) or 16 `nan`s instead of the matrix. Such a sample is a gap: the poses on
 // either side are interpolated across it, as the paper does, and the gaps are counted.
@@ -23,7 +27,9 @@ class PoseLog {
   // Reads and checks the whole file. Throws Error "FILE:LINE: ..." on a line with the wrong number of values, a
   // non-number, a timestamp not after the previous one or a non-rigid matrix; "FILE: ..." when the file is
   // missing, unreadable or holds no sample. A matrix that is not rigid in `order` but is in the other order says so.
-  explicit PoseLog(const std::string& path, PoseMatrixOrder order = PoseMatrixOrder::ColumnMajor);
+  // untimed_frame_rate_hz > 0 takes lines of 16 values at that rate (0: such a line is an error).
+  explicit PoseLog(const std::string& path, PoseMatrixOrder order = PoseMatrixOrder::ColumnMajor,
+                   double untimed_frame_rate_hz = 0);
 
   // Pose at time_s: translation linear and rotation slerped between the neighbouring samples. A time outside
   // [first_time_s(), last_time_s()] throws Error naming the file, the time and the covered range.

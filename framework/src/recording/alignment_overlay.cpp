@@ -47,7 +47,7 @@ AlignmentOverlay::AlignmentOverlay(const RunConfig& run, const Registry& registr
       camera_(registry.create<CameraModel>(run.camera.name, run.camera.params)),
       renderer_(registry.create<Renderer>(run.renderer.name, run.renderer.params)),
       depth_estimator_(registry.create<DepthEstimator>(run.depth_estimator.name, run.depth_estimator.params)),
-      pose_log_(run.sequence.pose_log_path, run.sequence.pose_log_order) {
+      pose_log_(run.sequence.pose_log_path, run.sequence.pose_log_order, run.sequence.frame_rate_hz) {
   if (!(preview_scale > 0 && preview_scale <= 1))
     fail("preview scale " + number_text(preview_scale) + ": must be in (0, 1] (a fraction of the camera's size)");
   const int W = camera_->width_px(), H = camera_->height_px();
