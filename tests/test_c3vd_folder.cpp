@@ -9,7 +9,11 @@
 #include <fstream>
 #include <sstream>
 
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+
 #include "c3reg/error.h"
+#include "c3reg/gt/pose_file.h"
 #include "c3reg/plugin.h"
 #include "c3reg/recording/c3vd_folder.h"
 #include "c3reg/recording/sequence_config.h"
@@ -247,4 +251,103 @@ TEST_CASE("sequence config update: the value changes in place, every other line 
   CHECK_THROWS_WITH(c3reg::update_sequence_config(c3reg::Config::load(flow, {}), c3reg::SequenceValue::PoseStartTime, {1}),
                     Contains(flow + ": cannot write sequence.pose_start_time_s = 1"));
   CHECK(read_text(flow) == "sequence: {mesh: m.obj}\n");
+}
+
+namespace {
+
+// C3VDv3's working folder as its deformation/utils/config.ini lays it out: world input mode, so no A_cal, B_cal,
+// X or modelTransform; the mask and material named; a1 written 0.0, with the tabs and trailing blanks that file
+// has; the fixture's own intrinsics (C3VDv3's later ones have c = 1, d = e = 0; the fixture's do not, and the
+// renders are compared with the fixture's). pose_txt is its pose log; `extra` is appended.
+std::string write_c3vdv3_folder(const std::string& dir, const std::string& pose_txt, const std::string& extra = "") {
+  const std::string seq = c3reg_test::small_sequence_dir();
+  const YAML::Node cfg = YAML::LoadFile(seq + "/config.yaml");
+  fs::create_directories(dir);
+  fs::create_symlink(cfg["sequence"]["mesh"].as<std::string>(), dir + "/model.obj");
+  fs::copy_file(seq + "/mask.png", dir + "/mask.png");
+  fs::create_directory_symlink(seq + "/rgb", dir + "/rgb");
+  fs::create_directory_symlink(seq + "/depth", dir + "/depth");
+  c3reg_test::write_file(dir + "/pose.txt", pose_txt);
+  const YAML::Node cam = cfg["camera"];
+  std::ostringstream ini;
+  ini << "; omnidirectional camera intrinsics\nwidth = " << cam["width_px"].Scalar() << "\nheight = "
+      << cam["height_px"].Scalar() << "\ncx = " << cam["cx"].Scalar() << "\ncy = " << cam["cy"].Scalar()
+      << "\na0 = " << cam["a0"].Scalar() << " \t\t\t\na1 = 0.0\na2 = " << cam["a2"].Scalar() << "\na3 = "
+      << cam["a3"].Scalar() << "\na4 = " << cam["a4"].Scalar() << "\nc = " << cam["c"].Scalar() << "\nd = " << cam["d"].Scalar()
+      << "\ne = " << cam["e"].Scalar() << "\n\n"
+      << "; poses/mesh are already in the same world frame\nworldInputMode = 1\n\n"
+      << "; freeze OBJ vertices/normals\ndisableMeshUpdates = 0\n\n; corner mask\nmask = mask.png\n\n"
+      << "; start time in pose log\nposeStartTime = 0\n\n; material\nmaterialFile = model.mtl\n"
+      << extra;
+  c3reg_test::write_file(dir + "/config.ini", ini.str());
+  return dir;
+}
+
+}  // namespace
+
+TEST_CASE("c3vd folder: C3VDv3's config.ini in world input mode renders the cameras its pose.txt gives", "[c3vd]") {
+  // The v1 folder of the small fixture, rendered at the truth, gives each frame's camera in the mesh's frame
+  // (render/pose.txt, 16 values a line, column-major): exactly what a C3VDv3 world-input pose.txt holds. The v3
+  // folder made from it, read unmodified, must render the same cameras, hence the same depth.
+  c3reg_test::TempDir tmp("c3vdv3");
+  const std::string v1 = c3vd_folder_of_fixture(tmp.path());
+  const std::string gt = c3reg_test::small_sequence_dir() + "/gt.yaml";
+  const auto r1 = c3reg_test::run_c3reg("rendergt " + v1 + " --quiet --transform " + gt + " --set sequence.num_frames=6");
+  INFO(r1.output);
+  REQUIRE(r1.exit_code == 0);
+  const std::string v3 = write_c3vdv3_folder(tmp / "V3_DIR", read_text(v1 + "/render/pose.txt"));
+
+  const c3reg::RunConfig run = c3reg::resolve_run_config(c3reg::load_sequence_config(v3, {}), registry());
+  CHECK(run.sequence.hand_eye.X.isApprox(Eigen::Isometry3d::Identity(), 0));
+  CHECK(run.sequence.hand_eye.A_cal.isApprox(Eigen::Isometry3d::Identity(), 0));
+  CHECK(run.sequence.initial_transform == c3reg::TransformParams::Zero());
+  CHECK(run.sequence.frame_rate_hz == 29.97);  // C3VDv3's built-in rate
+  CHECK(fs::equivalent(run.sequence.mask_path, v3 + "/mask.png"));
+
+  const auto r3 = c3reg_test::run_c3reg("rendergt " + v3 + " --quiet --set sequence.num_frames=6");
+  INFO(r3.output);
+  REQUIRE(r3.exit_code == 0);
+  const auto poses1 = c3reg::gt::read_c3vd_pose_file(v1 + "/render/pose.txt");
+  const auto poses3 = c3reg::gt::read_c3vd_pose_file(v3 + "/render/pose.txt");
+  REQUIRE(poses3.size() == 6);
+  for (std::size_t f = 0; f < 6; ++f) CHECK(poses3[f].isApprox(poses1[f], 1e-12));
+  for (const char* f : {"0000_depth.tiff", "0005_depth.tiff"}) {
+    INFO(f);
+    const cv::Mat d1 = cv::imread(v1 + "/render/" + f, cv::IMREAD_UNCHANGED);
+    const cv::Mat d3 = cv::imread(v3 + "/render/" + f, cv::IMREAD_UNCHANGED);
+    REQUIRE(d1.size() == d3.size());
+    cv::Mat diff;
+    cv::absdiff(d1, d3, diff);
+    CHECK(cv::countNonZero(d1) > static_cast<int>(d1.total() / 2));
+    CHECK(cv::countNonZero(diff > 1) == 0);  // at most one count (1/655 mm) apart anywhere
+  }
+
+  // The v3-only keys checked where they are: a switch that is not 0 or 1, a deforming mesh that c3reg cannot render
+  // yet, and the keys world input mode does not drop.
+  c3reg_test::TempDir bad("c3vdv3_bad");
+  const std::string pose = read_text(v1 + "/render/pose.txt");
+  {
+    const std::string d = write_c3vdv3_folder(bad / "a", pose);
+    std::string ini = read_text(d + "/config.ini");
+    ini.replace(ini.find("worldInputMode = 1"), 18, "worldInputMode = 2");
+    c3reg_test::write_file(d + "/config.ini", ini);
+    CHECK_THAT(load_error(d), Contains("config.ini:16") && Contains("'worldInputMode' must be 0 or 1, found 2"));
+  }
+  {
+    const std::string d = write_c3vdv3_folder(bad / "b", pose);
+    c3reg_test::write_file(d + "/vertex_positions.bin", std::string(12, '\0'));
+    CHECK_THAT(load_error(d), Contains("config.ini:19") && Contains("deforming mesh") &&
+                                  Contains("set disableMeshUpdates = 1"));
+    std::string ini = read_text(d + "/config.ini");
+    ini.replace(ini.find("disableMeshUpdates = 0"), 22, "disableMeshUpdates = 1");
+    c3reg_test::write_file(d + "/config.ini", ini);
+    CHECK(load_error(d).empty());
+  }
+  {
+    const std::string d = write_c3vdv3_folder(bad / "c", pose);
+    std::string ini = read_text(d + "/config.ini");
+    ini.replace(ini.find("worldInputMode = 1"), 18, "worldInputMode = 0");
+    c3reg_test::write_file(d + "/config.ini", ini);
+    CHECK_THAT(load_error(d), Contains("missing keys A_cal, B_cal, X, modelTransform"));
+  }
 }

@@ -22,11 +22,14 @@ namespace fs = std::filesystem;
 
 const char* kIniName = "config.ini";
 
-// A key of config.ini: its spellings (the code's first, then the README's), the number of values, and where it goes.
+// A key of config.ini: its spellings (the code's first, then the README's), the number of values, whether a
+// config.ini must have it, and whether C3VDv3's world input mode (worldInputMode = 1) drops that need: its poses are
+// camera poses in the model's frame already, with no hand-eye step and no model transform to find.
 struct IniKey {
   std::vector<std::string> names;
   int count;
   bool required;
+  bool world_input_drops = false;
 };
 
 const std::vector<IniKey>& ini_keys() {
@@ -35,10 +38,14 @@ const std::vector<IniKey>& ini_keys() {
       {{"cy"}, 1, true},              {{"a0"}, 1, true},              {{"a1"}, 1, true},
       {{"a2"}, 1, true},              {{"a3"}, 1, true},              {{"a4"}, 1, true},
       {{"c"}, 1, true},               {{"d"}, 1, true},               {{"e"}, 1, true},
-      {{"A_cal", "Acal"}, 16, true},  {{"B_cal", "Bcal"}, 16, true},  {{"X"}, 16, true},
-      {{"modelTransform"}, 6, true},  {{"poseStartTime"}, 1, true},   {{"deltaR"}, 1, false},
+      {{"A_cal", "Acal"}, 16, true, true},  {{"B_cal", "Bcal"}, 16, true, true},  {{"X"}, 16, true, true},
+      {{"modelTransform"}, 6, true, true},  {{"poseStartTime"}, 1, true},   {{"deltaR"}, 1, false},
       {{"deltaT"}, 1, false},         {{"popSize"}, 1, false},        {{"sigma"}, 1, false},
       {{"K"}, 1, false},              {{"fps"}, 1, false},
+      // C3VDv3 (its deformation/utils/config.ini): world input mode, frozen vertices, the mask's and the material's
+      // file names.
+      {{"worldInputMode"}, 1, false}, {{"disableMeshUpdates"}, 1, false}, {{"mask"}, 1, false},
+      {{"materialFile"}, 1, false},
   };
   return keys;
 }
@@ -75,6 +82,24 @@ class IniReader {
     return out;
   }
   double number(const IniKey& key) const { return numbers(key)[0]; }
+
+  // A file name (mask, materialFile): one non-empty value.
+  std::string text(const IniKey& key) const {
+    const C3vdIniEntry& e = *find(key);
+    if (e.values.size() != 1 || e.values[0].empty())
+      fail_at(path_, e.line, "'" + spelled(key) + "' needs one file name, found " + std::to_string(e.values.size()) +
+                                 " value" + (e.values.size() == 1 ? " (empty)" : "s"));
+    return e.values[0];
+  }
+
+  // A 0/1 switch (worldInputMode, disableMeshUpdates); absent is 0.
+  bool flag(const IniKey& key) const {
+    if (!has(key)) return false;
+    const double v = number(key);
+    if (v != 0 && v != 1)
+      fail_at(path_, line(key), "'" + spelled(key) + "' must be 0 or 1, found " + number_text(v, 17));
+    return v == 1;
+  }
 
   int whole_number(const IniKey& key, int min_value) const {
     const double v = number(key);
@@ -124,14 +149,19 @@ class IniReader {
                 "'" + k.names[1] + "' and '" + k.names[0] + "' are the same key (line " +
                     std::to_string(entries_.at(k.names[0]).line) + "); give it once");
     }
+    const IniKey* world = nullptr;
+    for (const auto& k : ini_keys())
+      if (k.names[0] == "worldInputMode") world = &k;
+    const bool world_input = flag(*world);
     std::string missing;
     for (const auto& k : ini_keys())
-      if (k.required && !has(k)) missing += (missing.empty() ? "" : ", ") + k.names[0];
+      if (k.required && !(world_input && k.world_input_drops) && !has(k))
+        missing += (missing.empty() ? "" : ", ") + k.names[0];
     if (!missing.empty())
       fail_at(path_, 0,
               "missing key" + std::string(missing.find(',') == std::string::npos ? " " : "s ") + missing +
                   " (a C3VD config.ini needs width, height, cx, cy, a0..a4, c, d, e, A_cal, B_cal, X, modelTransform "
-                  "and poseStartTime)");
+                  "and poseStartTime; with worldInputMode = 1, as C3VDv3's, not A_cal, B_cal, X or modelTransform)");
   }
 
   std::string path_;
@@ -220,7 +250,17 @@ C3vdImport import_c3vd_folder(const std::string& folder, const std::string& path
     if (!path_exists(join_path(folder, required)))
       fail(join_path(folder, required) + ": missing (a C3VD working folder has model.obj, pose.txt, rgb/ and depth/)");
   const std::string rgb_pattern = frame_pattern(folder, "rgb");
-  const bool has_mask = path_exists(join_path(folder, "mask.png"));
+  // C3VDv3's keys. Its renderer's built-in frame rate is 29.97 Hz, v1's 30.
+  const bool world_input = ini.flag(key_named("worldInputMode"));
+  bool v3 = false;
+  for (const char* key : {"worldInputMode", "disableMeshUpdates", "mask", "materialFile"}) v3 |= ini.has(key_named(key));
+  const std::string mask_name = ini.has(key_named("mask")) ? ini.text(key_named("mask")) : "mask.png";
+  if (path_exists(join_path(folder, "vertex_positions.bin")) && !ini.flag(key_named("disableMeshUpdates")))
+    fail_at(ini.path(), ini.has(key_named("disableMeshUpdates")) ? ini.line(key_named("disableMeshUpdates")) : 0,
+            join_path(folder, "vertex_positions.bin") +
+                " holds a deforming mesh, which c3reg does not render yet; set disableMeshUpdates = 1 to use "
+                "model.obj's vertices for every frame");
+  const bool has_mask = path_exists(join_path(folder, mask_name));
   const bool has_depth = fs::is_directory(join_path(folder, "depth"));
   auto path_of = [&](const std::string& name) { return relative_to(folder, paths_from, name); };
 
@@ -231,24 +271,46 @@ C3vdImport import_c3vd_folder(const std::string& folder, const std::string& path
     << "  mesh: " << path_of("model.obj") << "\n"
     << "  rgb_folder: " << path_of("rgb") << "\n"
     << "  rgb_pattern: \"" << rgb_pattern << "\"\n"
-    << "  mask: " << path_of("mask.png") << (has_mask ? "" : "  # not there yet: `c3reg mask` makes it from the frames") << "\n"
-    << "  pose_log: " << path_of("pose.txt") << "  # time, 16 values column-major (s, mm)\n";
+    << "  mask: " << path_of(mask_name) << (has_mask ? "" : "  # not there yet: `c3reg mask` makes it from the frames") << "\n"
+    << "  pose_log: " << path_of("pose.txt")
+    << "  # time, 16 values column-major (s, mm); or 16 values, one line per frame\n";
+  if (ini.has(key_named("mask"))) from("sequence.mask", "mask");
   if (ini.has(key_named("fps"))) {
     y << "  frame_rate_hz: " << number_text(ini.number(key_named("fps")), 17) << "\n";
     from("sequence.frame_rate_hz", "fps");
+  } else if (v3) {
+    y << "  frame_rate_hz: 29.97  # C3VDv3's code has 29.97 fps built in\n";
   } else {
     y << "  frame_rate_hz: 30  # the authors' code has 30 fps built in\n";
   }
   y << "  pose_start_time_s: " << number_text(ini.number(key_named("poseStartTime")), 17) << "  # poseStartTime\n";
   from("sequence.pose_start_time_s", "poseStartTime");
-  y << "  # config.ini's matrices are column-major; c3reg's are row-major.\n";
-  for (const char* m : {"X", "A_cal", "B_cal"}) {
-    y << "  " << m << ": " << list_text(ini.matrix_row_major_of(key_named(m))) << "\n";
-    from(std::string("sequence.") + m, m);
+  if (world_input) {
+    // The poses are the camera's in the model's frame: no hand-eye step (X, A_cal and B_cal the identity, so
+    // B = A), and no model transform unless config.ini gives one.
+    y << "  # worldInputMode = 1 (" << ini.where(key_named("worldInputMode"))
+      << "): the pose log holds camera poses in the model's frame\n";
+    for (const char* m : {"X", "A_cal", "B_cal"}) {
+      y << "  " << m << ": " << list_text(matrix_row_major(Eigen::Isometry3d::Identity()));
+      y << (ini.has(key_named(m)) ? "  # config.ini's is not used in world input mode" : "") << "\n";
+    }
+  } else {
+    y << "  # config.ini's matrices are column-major; c3reg's are row-major.\n";
+    for (const char* m : {"X", "A_cal", "B_cal"}) {
+      y << "  " << m << ": " << list_text(ini.matrix_row_major_of(key_named(m))) << "\n";
+      from(std::string("sequence.") + m, m);
+    }
   }
-  y << "  initial_transform: " << list_text(ini.numbers(key_named("modelTransform")))
-    << "  # modelTransform: X-Y-Z rotations (rad, R = Rz Ry Rx), translation (mm)\n";
-  from("sequence.initial_transform", "modelTransform");
+  if (ini.has(key_named("modelTransform"))) {
+    y << "  initial_transform: " << list_text(ini.numbers(key_named("modelTransform")))
+      << "  # modelTransform: X-Y-Z rotations (rad, R = Rz Ry Rx), translation (mm)\n";
+    from("sequence.initial_transform", "modelTransform");
+  } else {
+    y << "  initial_transform: [0, 0, 0, 0, 0, 0]  # no modelTransform: the mesh is in the poses' frame\n";
+  }
+  if (ini.has(key_named("materialFile")))
+    y << "  # materialFile = " << ini.text(key_named("materialFile"))
+      << " is not used: c3reg renders no textured colour yet\n";
 
   if (ini.has(key_named("K"))) {
     y << "keyframes:\n  K: " << ini.whole_number(key_named("K"), 1) << "\n";
