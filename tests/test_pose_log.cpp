@@ -228,3 +228,18 @@ TEST_CASE("pose log: lines of only 16 values are one pose a frame, at the frame 
   CHECK_THROWS_WITH(PoseLog(bad, c3reg::PoseMatrixOrder::ColumnMajor, 30),
                     Contains("pose.txt:2") && Contains("value 16 of 16 ('x') is not a number"));
 }
+
+TEST_CASE("pose log: at a sample's own time the pose is the sample as read, to the last bit", "[pose_log]") {
+  // The slerp path turns the matrix into a quaternion and back, which moves its last bits; a sample's own time
+  // must not take it (a world-input log's camera is then exactly the file's).
+  const Eigen::Isometry3d T1 = rz_deg(37.123456789, Eigen::Vector3d(1.5, -2.25, 3.125)) *
+                               Eigen::Isometry3d(Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 3).normalized()));
+  const std::string path = write_text(line_of(0, rz_deg(0)) + line_of(0.5, T1) + line_of(1, rz_deg(60)));
+  const PoseLog log(path);
+  CHECK(log.at(0.5).matrix() == log.poses()[1].matrix());
+  CHECK(log.poses()[1].matrix().isApprox(T1.matrix(), 1e-15));
+  // A missing sample is a timed line: it does not mix with untimed ones.
+  const std::string mixed = write_text(std::string("0.5,missing\n") + kIdentity16 + "\n");
+  CHECK_THROWS_WITH(PoseLog(mixed, c3reg::PoseMatrixOrder::ColumnMajor, 30),
+                    Contains("pose.txt:2") && Contains("with a time (line 1)"));
+}

@@ -11,7 +11,7 @@ sequence:
   edges_folder: edges          # registration.domain edges only: predicted edge images (C3VDv3's edges/), one per
   edges_pattern: "%04d.png"    # frame, of the frames' size, 8- or 16-bit; a pixel is an edge from edges_threshold
   edges_threshold: 0.5         # of the type's full scale
-  pose_log: pose.txt           # robot log: time,16 values column-major (s, mm)
+  pose_log: pose.txt           # robot log: time,16 values column-major (s, mm); or 16 values, a line per frame
   pose_log_order: column_major # or row_major, the order the authors' PoseLog.cpp reads
   frame_rate_hz: 30
   pose_start_time_s: 0         # pose-log time of frame 0 (the video/log synchronization offset)

@@ -97,6 +97,8 @@ PoseLog::PoseLog(const std::string& path, PoseMatrixOrder order, double untimed_
           return true;
         }
         if (!is_missing_sample(tokens)) return false;
+        if (timed_line == 0) timed_line = line_number;  // a missing sample has its time too
+        mixed(line_number);
         double time_s = 0;
         if (!parse_double(tokens[0], &time_s))
           fail_at(path, line_number, "the time ('" + tokens[0] + "') of a missing sample is not a number");

@@ -98,7 +98,8 @@ CameraRefinementResult refine_cameras(const RunConfig& run, const Registry& regi
     if (!free[i]) out.half_range[i] = 0;
 
   // What the trajectory can observe, from the cameras alone (no render). The lever turns a camera's rotation into
-  // the mm it moves what the camera sees: the targets' median depth, or 20 mm (a colon's) in the colour domain.
+  // the mm it moves what the camera sees: the targets' median depth, or 20 mm (a colon's) where the targets have no
+  // depth (colour and edges domains).
   const double median_depth = in.domain == FeatureDomain::Depth ? nearest_depth_mm(targets, 0.5) : 0.0;
   out.lever_mm = median_depth > 0 ? median_depth : 20.0;
   const Eigen::MatrixXd J = camera_pose_jacobian(model, JointParams::Zero(), out.half_range, out.lever_mm);

@@ -3,9 +3,10 @@
 // 13-15 of the 16 are the translation. Commas or whitespace separate; blank lines and lines starting with '#'
 // are skipped. The log is sampled at keyframe times by interpolation.
 //
-// A line of only the 16 matrix values (C3VDv3's PoseLog.cpp reads those too) is the pose of the next video frame:
-// line n (from 0, counting pose lines only) is at time n / frame_rate_hz, when the log is read with a frame rate.
-// One log is all timed or all untimed.
+// A line of only the 16 matrix values (C3VDv3's PoseLog.cpp reads those too) is at log time n / frame_rate_hz for
+// line n (from 0, counting pose lines only), when the log is read with a frame rate: with pose_start_time_s 0,
+// line n is video frame n. One log is all timed (missing samples included) or all untimed; an untimed log has no
+// way to mark a gap.
 //
 // A tracker that lost the sensor (an EM tracker in the paper's screening videos) writes the sample's time with
 // `missing` (`time,missing`, any case) or 16 `nan`s instead of the matrix. Such a sample is a gap: the poses on

@@ -38,15 +38,16 @@ struct RegistrationInputs {
   std::vector<Eigen::Isometry3d> T_world_camera;  // B_k of each keyframe
   cv::Mat mask;                                  // full resolution; empty = none
   std::vector<cv::Mat> rgb;                      // each keyframe's video frame (BGR)
-  std::vector<cv::Mat> target_images;            // depth (mm) or linear grey in [0, 1], one per keyframe
+  std::vector<cv::Mat> target_images;            // depth (mm), linear grey in [0, 1] or a 0/1 edge map, per keyframe
   double mesh_load_s = 0;                        // loading the mesh and building the BVH
 };
 
 // Reads and checks every input (files, sizes, pose-log coverage); Error naming what is wrong.
 RegistrationInputs load_registration_inputs(const RunConfig& run, const Registry& registry);
 
-// A frame's target image at full camera size, checked as the keyframes' are: the depth estimator's depth (mm), or
-// (colour domain) the grey frame, linear in [0, 1]. *rgb (if given) receives the frame.
+// A frame's target image at full camera size, checked as the keyframes' are: the depth estimator's depth (mm),
+// (colour domain) the grey frame, linear in [0, 1], or (edges domain) its edge image as a 0/1 map (read_edge_map).
+// *rgb (if given) receives the frame.
 cv::Mat frame_target_image(const RunConfig& run, const RegistrationInputs& inputs, int frame, cv::Mat* rgb = nullptr);
 // The same for jobs without RegistrationInputs (c3reg align).
 // mask: the scope mask at full size (load_sequence_mask; empty = none), handed to the depth estimator.

@@ -341,7 +341,7 @@ C3vdImport import_c3vd_folder(const std::string& folder, const std::string& path
   y << "  stretch_convention: paper  # cuda_transposed reproduces the authors' CUDA renderer (3-4 px apart at the rim)\n";
   y << "renderer: embree\n";
   y << "depth_estimator:\n  plugin: files\n  folder: " << path_of("depth") << "\n  pattern: \"" << rgb_pattern << "\""
-    << (has_depth ? "" : "  # no depth/ folder yet: register needs one") << "\n";
+    << (has_depth ? "" : "  # no depth/ folder yet: the depth domain needs one") << "\n";
   y << "loss: edge_product\n";
   // No scales or optimizer: the framework's defaults are the measured schedule (stage_schedule.h; `c3reg plugins`).
   // popSize and sigma are the paper's CMA-ES population and initial step, set for every stage; the schedule keeps the
