@@ -120,7 +120,7 @@ TEST_CASE("the colour domain registers a matte sequence from its frames' edges, 
   // fixture (no highlights, which that render lacks), from 5.4 degrees and 7.7 mm off. Its answer depends on the
   // search's seed far more than a depth-domain one does: the run below, seeds 1 to 12 (the 2-core VM, 2026-12-24),
   // ended 0.61-3.47 deg (median 1.47) and 1.15-2.73 mm (median 1.77) off. So the bounds sit above the worst of the
-  // twelve, where a different CPU's last bits cannot cross them; a run that stays at the start, or leaves it for a
+  // twelve, which a different CPU's last bits are unlikely to cross; a run that stays at the start, or leaves it for a
   // worse pose, fails. At 12 x 25 candidates per stage (this test's budget before) the same seeds ended 1.88-5.59 deg
   // off, seed 1 further than it started, which is why it buys the larger budget: the same 12 s, since the stages end
   // on sigma_tolerance or soon after.

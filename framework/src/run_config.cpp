@@ -193,7 +193,8 @@ const std::vector<SectionSpec>& framework_sections() {
         ParamSpec::Double("edges_threshold", 0.5, 1e-6, 1, "",
                           "a pixel of an edge image is an edge where it reaches this fraction of the image type's "
                           "full scale (255 or 65535)"),
-        ParamSpec::String("pose_log", "pose.txt", "robot pose log: time,16 values column-major per line (s, mm), or 16 values a frame"),
+        ParamSpec::String("pose_log", "pose.txt",
+                          "robot pose log: time,16 values column-major per line (s, mm), or 16 values a frame"),
         ParamSpec::Choice("pose_log_order", "column_major", {"column_major", "row_major"},
                           "order of the pose log's 16 values: column_major (the authors' README) or row_major (what "
                           "the authors' PoseLog.cpp reads)"),
