@@ -108,6 +108,18 @@ void edges_of_canny_input(const cv::Mat& valid, const EdgeSettings& settings, do
   if (needs & kNeedBlurredEdges) blur_edges(valid, settings, out);
 }
 
+// The checks every compute_*_features makes of its inputs: the settings, a CV_32F image, and a CV_8U valid mask of
+// the image's size. `function`, `image_name` and `size_of` name them in the error ("depth_mm", "the depth's").
+void check_feature_inputs(const char* function, const char* image_name, const char* size_of, const cv::Mat& image,
+                          const cv::Mat& valid, const EdgeSettings& settings) {
+  validate_edge_settings(settings);
+  if (image.empty() || image.type() != CV_32FC1)
+    throw Error(std::string(function) + ": " + image_name + " must be CV_32F");
+  if (valid.type() != CV_8UC1 || valid.size() != image.size())
+    throw Error(std::string(function) + ": valid must be CV_8U of " + size_of + " size (" +
+                std::to_string(image.cols) + "x" + std::to_string(image.rows) + ")");
+}
+
 }  // namespace
 
 void validate_edge_settings(const EdgeSettings& s) {
@@ -133,12 +145,7 @@ void validate_edge_settings(const EdgeSettings& s) {
 
 void compute_edge_features(const cv::Mat& depth_mm, const cv::Mat& valid, const EdgeSettings& settings,
                            unsigned needs, KeyframeFeatures* out) {
-  validate_edge_settings(settings);
-  if (depth_mm.empty() || depth_mm.type() != CV_32FC1) throw Error("compute_edge_features: depth_mm must be CV_32F");
-  if (valid.type() != CV_8UC1 || valid.size() != depth_mm.size())
-    throw Error("compute_edge_features: valid must be CV_8U of the depth's size (" + std::to_string(depth_mm.cols) +
-                "x" + std::to_string(depth_mm.rows) + ")");
-
+  check_feature_inputs("compute_edge_features", "depth_mm", "the depth's", depth_mm, valid, settings);
   out->valid = valid;
   if (needs & kNeedDepth) out->depth_mm = depth_mm;
   if (!(needs & (kNeedEdges | kNeedBlurredEdges))) return;
@@ -151,12 +158,7 @@ void compute_edge_features(const cv::Mat& depth_mm, const cv::Mat& valid, const 
 
 void compute_intensity_edge_features(const cv::Mat& intensity, const cv::Mat& valid, const EdgeSettings& settings,
                                      unsigned needs, KeyframeFeatures* out) {
-  validate_edge_settings(settings);
-  if (intensity.empty() || intensity.type() != CV_32FC1)
-    throw Error("compute_intensity_edge_features: intensity must be CV_32F");
-  if (valid.type() != CV_8UC1 || valid.size() != intensity.size())
-    throw Error("compute_intensity_edge_features: valid must be CV_8U of the image's size (" +
-                std::to_string(intensity.cols) + "x" + std::to_string(intensity.rows) + ")");
+  check_feature_inputs("compute_intensity_edge_features", "intensity", "the image's", intensity, valid, settings);
   out->valid = valid;
   if (!(needs & (kNeedEdges | kNeedBlurredEdges))) return;
   EdgeScratch& s = scratch();
@@ -167,21 +169,11 @@ void compute_intensity_edge_features(const cv::Mat& intensity, const cv::Mat& va
 
 void compute_edge_map_features(const cv::Mat& edge_map, const cv::Mat& valid, const EdgeSettings& settings,
                                unsigned needs, KeyframeFeatures* out) {
-  validate_edge_settings(settings);
-  if (edge_map.empty() || edge_map.type() != CV_32FC1)
-    throw Error("compute_edge_map_features: edge_map must be CV_32F");
-  if (valid.type() != CV_8UC1 || valid.size() != edge_map.size())
-    throw Error("compute_edge_map_features: valid must be CV_8U of the edge map's size (" +
-                std::to_string(edge_map.cols) + "x" + std::to_string(edge_map.rows) + ")");
+  check_feature_inputs("compute_edge_map_features", "edge_map", "the edge map's", edge_map, valid, settings);
   out->valid = valid;
   if (!(needs & (kNeedEdges | kNeedBlurredEdges))) return;
-  out->edges.create(edge_map.size(), CV_8U);
-  for (int y = 0; y < edge_map.rows; ++y) {
-    const float* m = edge_map.ptr<float>(y);
-    const uchar* v = valid.ptr<uchar>(y);
-    uchar* e = out->edges.ptr<uchar>(y);
-    for (int x = 0; x < edge_map.cols; ++x) e[x] = (m[x] > 0) & (v[x] != 0);
-  }
+  cv::compare(edge_map, 0, out->edges, cv::CMP_GT);  // 0/255, as Canny writes
+  binarize_inside(valid, &out->edges);
   if (needs & kNeedBlurredEdges) blur_edges(valid, settings, out);
 }
 
