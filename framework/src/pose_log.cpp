@@ -63,7 +63,9 @@ PoseLog::PoseLog(const std::string& path, PoseMatrixOrder order, double untimed_
     previous_time_s = time_s;
   };
   int timed_line = 0, untimed_line = 0;  // the first line of each kind, to name both when a log mixes them
-  auto mixed = [&](int line_number) {
+  auto line_kind = [&](int line_number, bool timed) {
+    int& first = timed ? timed_line : untimed_line;
+    if (first == 0) first = line_number;
     if (timed_line > 0 && untimed_line > 0)
       fail_at(path, line_number,
               "the log mixes lines with a time (line " + std::to_string(timed_line) + ") and lines of 16 matrix "
@@ -74,8 +76,7 @@ PoseLog::PoseLog(const std::string& path, PoseMatrixOrder order, double untimed_
       untimed_frame_rate_hz > 0 ? "time + 16 matrix entries, 16 matrix entries, or time,missing"
                                 : "time + 16 matrix entries, or time,missing",
       [&](int line_number, const std::vector<double>& values) {
-        if (timed_line == 0) timed_line = line_number;
-        mixed(line_number);
+        line_kind(line_number, true);
         check_time(line_number, values[0]);
         const std::vector<double> matrix(values.begin() + 1, values.end());
         poses_.push_back(read_matrix(line_number, matrix));
@@ -88,8 +89,7 @@ PoseLog::PoseLog(const std::string& path, PoseMatrixOrder order, double untimed_
             if (!parse_double(tokens[k], &matrix[k]))
               fail_at(path, line_number,
                       "value " + std::to_string(k + 1) + " of 16 ('" + tokens[k] + "') is not a number");
-          if (untimed_line == 0) untimed_line = line_number;
-          mixed(line_number);
+          line_kind(line_number, false);
           const double time_s = static_cast<double>(poses_.size()) / untimed_frame_rate_hz;
           check_time(line_number, time_s);
           poses_.push_back(read_matrix(line_number, matrix));
@@ -97,8 +97,7 @@ PoseLog::PoseLog(const std::string& path, PoseMatrixOrder order, double untimed_
           return true;
         }
         if (!is_missing_sample(tokens)) return false;
-        if (timed_line == 0) timed_line = line_number;  // a missing sample has its time too
-        mixed(line_number);
+        line_kind(line_number, true);  // a missing sample has its time too
         double time_s = 0;
         if (!parse_double(tokens[0], &time_s))
           fail_at(path, line_number, "the time ('" + tokens[0] + "') of a missing sample is not a number");

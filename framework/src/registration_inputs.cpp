@@ -29,7 +29,7 @@ RegistrationInputs load_registration_inputs(const RunConfig& run, const Registry
   // Every input is read and checked before the first render.
   in.frames = open_frame_source(seq, W, H);
   in.num_frames = in.frames->frame_count();
-  in.pose_log = std::make_unique<PoseLog>(seq.pose_log_path, seq.pose_log_order, seq.frame_rate_hz);
+  in.pose_log = std::make_unique<PoseLog>(seq.read_pose_log());
   in.mask = load_sequence_mask(seq, W, H);
   in.domain = feature_domain_from_name(run.registration.domain);
   in.keyframes = choose_keyframes(run, in.camera, in.mask, in.domain, in.num_frames,

@@ -31,6 +31,8 @@ struct SequenceSettings {
 
   std::string rgb_path(int frame) const;
   std::string edges_path(int frame) const;  // the frame's predicted edge image
+  // The pose log as every job reads it: in pose_log_order, and an untimed log (16 values a line) at frame_rate_hz.
+  PoseLog read_pose_log() const { return PoseLog(pose_log_path, pose_log_order, frame_rate_hz); }
   double frame_time_s(int frame) const { return pose_start_time_s + frame / frame_rate_hz; }
 };
 

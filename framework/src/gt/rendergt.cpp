@@ -201,7 +201,7 @@ RenderGtReport run_rendergt(const RunConfig& run, const Registry& registry, cons
   auto renderer = registry.create<Renderer>(run.renderer.name, run.renderer.params);
   const int W = camera->width_px(), H = camera->height_px();
   const int num_frames = sequence_frame_count(seq);
-  const PoseLog pose_log(seq.pose_log_path, seq.pose_log_order, seq.frame_rate_hz);
+  const PoseLog pose_log = seq.read_pose_log();
   std::vector<Eigen::Isometry3d> T_model_camera(num_frames);
   const Eigen::Isometry3d T_model_world = T_world_model.inverse();
   for (int f = 0; f < num_frames; ++f) {

@@ -69,7 +69,7 @@ std::vector<Eigen::Isometry3d> sequence_camera_poses(const SequenceSettings& seq
                                                      const Eigen::Isometry3d& T_world_model, int num_frames,
                                                      const std::string& what) {
   const Eigen::Isometry3d T_model_world = T_world_model.inverse();
-  const PoseLog log(sequence.pose_log_path, sequence.pose_log_order, sequence.frame_rate_hz);
+  const PoseLog log = sequence.read_pose_log();
   std::vector<Eigen::Isometry3d> poses;
   for (int f = 0; f < num_frames; ++f) {
     const double t = sequence.frame_time_s(f);

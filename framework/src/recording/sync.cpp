@@ -247,7 +247,7 @@ SyncResult synchronize_sequence(const SequenceSettings& seq, const SyncOptions& 
     fail("sync: " + std::to_string(num_frames) + " video frames are too few to correlate (need at least " +
          std::to_string(kMinFramePairs + 1) + ")");
   // The log first: a broken or too short log is refused before the video is read.
-  const PoseLog log(seq.pose_log_path, seq.pose_log_order, seq.frame_rate_hz);
+  const PoseLog log = seq.read_pose_log();
   search_range(log, num_frames - 1, seq.frame_rate_hz, options);
   int w = 0, h = 0;
   const std::vector<double> flow = video_flow_signal(seq, num_frames, options, &w, &h);
