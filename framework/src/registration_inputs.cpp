@@ -53,13 +53,13 @@ cv::Mat frame_target_image(const RunConfig& run, const RegistrationInputs& input
 }
 
 KeyframeInput keyframe_input(const SequenceSettings& sequence, const CameraModel& camera, FrameSource& frames,
-                             const cv::Mat& mask, int frame) {
+                             const cv::Mat& mask, int frame, const cv::Mat& rgb) {
   KeyframeInput kf;
   kf.frame_index = frame;
   kf.rgb_path = frames.frame_name(frame);
   kf.width_px = camera.width_px();
   kf.height_px = camera.height_px();
-  kf.rgb = frames.read(frame);
+  kf.rgb = rgb.empty() ? frames.read(frame) : rgb;
   kf.sequence_dir = sequence.dir;
   kf.mask = mask;
   return kf;
@@ -67,8 +67,17 @@ KeyframeInput keyframe_input(const SequenceSettings& sequence, const CameraModel
 
 cv::Mat frame_target_image(const RunConfig& run, const CameraModel& camera, const DepthEstimator& estimator,
                            FeatureDomain domain, FrameSource& frames, const cv::Mat& mask, int frame, cv::Mat* rgb) {
+  // The edges domain's target is a file of its own: the frame is decoded only for a caller that wants it (the
+  // quality report scores every frame of the video and does not).
+  if (domain == FeatureDomain::Edges && !rgb)
+    return read_edge_map(run.sequence, frame, camera.width_px(), camera.height_px());
   const KeyframeInput kf = keyframe_input(run.sequence, camera, frames, mask, frame);
   if (rgb) *rgb = kf.rgb;
+  return target_image(run, estimator, domain, kf);
+}
+
+cv::Mat target_image(const RunConfig& run, const DepthEstimator& estimator, FeatureDomain domain,
+                     const KeyframeInput& kf) {
   if (domain == FeatureDomain::Colour) {
     // Video is gamma-encoded; the edges are taken of linear intensity, as the render's (sRGB's 2.2).
     cv::Mat grey, linear;
@@ -78,7 +87,7 @@ cv::Mat frame_target_image(const RunConfig& run, const CameraModel& camera, cons
     return linear;
   }
   // Binarized at full size: reduced to a stage's size with INTER_AREA, a contour one pixel wide stays above 0.
-  if (domain == FeatureDomain::Edges) return read_edge_map(run.sequence, frame, camera.width_px(), camera.height_px());
+  if (domain == FeatureDomain::Edges) return read_edge_map(run.sequence, kf.frame_index, kf.width_px, kf.height_px);
   return estimate_target_depth(estimator, run.depth_estimator.name, kf);
 }
 

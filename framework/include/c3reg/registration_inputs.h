@@ -54,9 +54,13 @@ cv::Mat frame_target_image(const RunConfig& run, const RegistrationInputs& input
 cv::Mat frame_target_image(const RunConfig& run, const CameraModel& camera, const DepthEstimator& estimator,
                            FeatureDomain domain, FrameSource& frames, const cv::Mat& mask, int frame,
                            cv::Mat* rgb = nullptr);
-// What a depth estimator is given for frame `frame`: the frame from `frames`, its name, the camera's size, the mask.
+// The target image of a frame already read (as frame_target_image makes it from `frames`).
+cv::Mat target_image(const RunConfig& run, const DepthEstimator& estimator, FeatureDomain domain,
+                     const KeyframeInput& keyframe);
+// What a depth estimator is given for frame `frame`: the frame from `frames` (or `rgb`, when the caller has read
+// it already), its name, the camera's size, the mask.
 KeyframeInput keyframe_input(const SequenceSettings& sequence, const CameraModel& camera, FrameSource& frames,
-                             const cv::Mat& mask, int frame);
+                             const cv::Mat& mask, int frame, const cv::Mat& rgb = cv::Mat());
 
 // The camera of stage `stage` (0-based): the full camera scaled by registration.scales[stage].
 std::shared_ptr<const CameraModel> stage_camera(const RunConfig& run, const RegistrationInputs& inputs, std::size_t stage);

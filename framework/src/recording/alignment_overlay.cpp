@@ -41,19 +41,17 @@ const char* overlay_mode_name(OverlayMode mode) { return mode == OverlayMode::Ed
 
 AlignmentOverlay::AlignmentOverlay(const RunConfig& run, const Registry& registry, double preview_scale)
     : run_(run),
-      sequence_(run.sequence),
-      edges_(run.edges),
       domain_(feature_domain_from_name(run.registration.domain)),
       camera_(registry.create<CameraModel>(run.camera.name, run.camera.params)),
       renderer_(registry.create<Renderer>(run.renderer.name, run.renderer.params)),
       depth_estimator_(registry.create<DepthEstimator>(run.depth_estimator.name, run.depth_estimator.params)),
-      pose_log_(run.sequence.pose_log_path, run.sequence.pose_log_order, run.sequence.frame_rate_hz) {
+      pose_log_(run.sequence.read_pose_log()) {
   if (!(preview_scale > 0 && preview_scale <= 1))
     fail("preview scale " + number_text(preview_scale) + ": must be in (0, 1] (a fraction of the camera's size)");
   const int W = camera_->width_px(), H = camera_->height_px();
-  frames_ = open_frame_source(sequence_, W, H);
+  frames_ = open_frame_source(run_.sequence, W, H);
   num_frames_ = frames_->frame_count();
-  mask_full_ = load_sequence_mask(sequence_, W, H);
+  mask_full_ = load_sequence_mask(run_.sequence, W, H);
   // The keyframes the registration of this config will use, chosen the same way.
   auto target_at = [&](int frame) {
     return frame_target_image(run, *camera_, *depth_estimator_, domain_, *frames_, mask_full_, frame);
@@ -65,15 +63,15 @@ AlignmentOverlay::AlignmentOverlay(const RunConfig& run, const Registry& registr
   const cv::Mat mask_preview =
       mask_full_.empty() ? cv::Mat(h, w, CV_8U, cv::Scalar(255)) : mask_at_camera_size(mask_full_, *preview_camera_);
   rays_ = make_ray_table(*preview_camera_, mask_full_.empty() ? cv::Mat() : mask_preview);
-  valid_ = make_valid_mask(mask_preview, edges_.border_erosion_px);
-  mesh_ = load_obj(sequence_.mesh_path);
+  valid_ = make_valid_mask(mask_preview, run_.edges.border_erosion_px);
+  mesh_ = load_obj(run_.sequence.mesh_path);
   renderer_->set_mesh(mesh_);
 }
 
 AlignmentOverlay::~AlignmentOverlay() = default;
 
 Eigen::Isometry3d AlignmentOverlay::camera_pose(int frame) const {
-  return camera_pose_from_robot(sequence_.hand_eye, pose_log_.at(sequence_.frame_time_s(frame)));
+  return camera_pose_from_robot(run_.sequence.hand_eye, pose_log_.at(run_.sequence.frame_time_s(frame)));
 }
 
 const cv::Mat& AlignmentOverlay::frame_rgb(int frame) {
@@ -91,9 +89,11 @@ const cv::Mat& AlignmentOverlay::target_edges(int frame) {
   if (frame == target_frame_) return target_edges_;
   // The target edges the registration of this config compares: of the estimated depth, the grey frame or the
   // predicted edge image, as its domain says.
-  const cv::Mat target = frame_target_image(run_, *camera_, *depth_estimator_, domain_, *frames_, mask_full_, frame);
+  const cv::Mat target = target_image(
+      run_, *depth_estimator_, domain_,
+      keyframe_input(run_.sequence, *camera_, *frames_, mask_full_, frame, frame_rgb(frame)));
   KeyframeFeatures features;
-  compute_target_features(domain_, image_at_camera_size(target, *preview_camera_), valid_, edges_, kNeedEdges,
+  compute_target_features(domain_, image_at_camera_size(target, *preview_camera_), valid_, run_.edges, kNeedEdges,
                           &features);
   target_edges_ = features.edges.clone();
   target_frame_ = frame;
@@ -110,7 +110,7 @@ AlignmentView AlignmentOverlay::compose(int frame, const TransformParams& params
   AlignmentView view;
   view.valid = valid_;
   KeyframeFeatures features;
-  compute_edge_features(render.depth_mm, valid_, edges_, kNeedEdges, &features);
+  compute_edge_features(render.depth_mm, valid_, run_.edges, kNeedEdges, &features);
   view.rendered_edges = features.edges.clone();
   if (edges && options.target_edges) view.target_edges = target_edges(frame);
 

@@ -73,9 +73,7 @@ class AlignmentOverlay {
  private:
   const cv::Mat& target_edges(int frame);
 
-  RunConfig run_;  // what frame_target_image reads: the sequence and the depth estimator's name
-  SequenceSettings sequence_;
-  EdgeSettings edges_;
+  RunConfig run_;  // its sequence and edge settings, and what target_image reads
   FeatureDomain domain_;
   std::shared_ptr<const CameraModel> camera_;
   std::shared_ptr<const CameraModel> preview_camera_;
