@@ -258,27 +258,23 @@ namespace {
 // C3VDv3's working folder as its deformation/utils/config.ini lays it out: world input mode, so no A_cal, B_cal,
 // X or modelTransform; the mask and material named; a1 written 0.0, with the tabs and trailing blanks that file
 // has; the fixture's own intrinsics (C3VDv3's later ones have c = 1, d = e = 0; the fixture's do not, and the
-// renders are compared with the fixture's). pose_txt is its pose log; `extra` is appended.
-std::string write_c3vdv3_folder(const std::string& dir, const std::string& pose_txt, const std::string& extra = "") {
+// renders are compared with the fixture's). pose_txt is its pose log.
+std::string write_c3vdv3_folder(const std::string& dir, const std::string& pose_txt) {
+  // The v1 folder's files, then C3VDv3's pose log and config.ini in place of v1's.
   const std::string seq = c3reg_test::small_sequence_dir();
-  const YAML::Node cfg = YAML::LoadFile(seq + "/config.yaml");
-  fs::create_directories(dir);
-  fs::create_symlink(cfg["sequence"]["mesh"].as<std::string>(), dir + "/model.obj");
-  fs::copy_file(seq + "/mask.png", dir + "/mask.png");
-  fs::create_directory_symlink(seq + "/rgb", dir + "/rgb");
-  fs::create_directory_symlink(seq + "/depth", dir + "/depth");
+  c3reg_test::write_c3vd_folder(seq, dir);
   c3reg_test::write_file(dir + "/pose.txt", pose_txt);
+  const YAML::Node cfg = YAML::LoadFile(seq + "/config.yaml");
   const YAML::Node cam = cfg["camera"];
   std::ostringstream ini;
   ini << "; omnidirectional camera intrinsics\nwidth = " << cam["width_px"].Scalar() << "\nheight = "
       << cam["height_px"].Scalar() << "\ncx = " << cam["cx"].Scalar() << "\ncy = " << cam["cy"].Scalar()
       << "\na0 = " << cam["a0"].Scalar() << " \t\t\t\na1 = 0.0\na2 = " << cam["a2"].Scalar() << "\na3 = "
-      << cam["a3"].Scalar() << "\na4 = " << cam["a4"].Scalar() << "\nc = " << cam["c"].Scalar() << "\nd = " << cam["d"].Scalar()
-      << "\ne = " << cam["e"].Scalar() << "\n\n"
+      << cam["a3"].Scalar() << "\na4 = " << cam["a4"].Scalar() << "\nc = " << cam["c"].Scalar() << "\nd = "
+      << cam["d"].Scalar() << "\ne = " << cam["e"].Scalar() << "\n\n"
       << "; poses/mesh are already in the same world frame\nworldInputMode = 1\n\n"
       << "; freeze OBJ vertices/normals\ndisableMeshUpdates = 0\n\n; corner mask\nmask = mask.png\n\n"
-      << "; start time in pose log\nposeStartTime = 0\n\n; material\nmaterialFile = model.mtl\n"
-      << extra;
+      << "; start time in pose log\nposeStartTime = 0\n\n; material\nmaterialFile = model.mtl\n";
   c3reg_test::write_file(dir + "/config.ini", ini.str());
   return dir;
 }

@@ -50,6 +50,12 @@ const std::vector<IniKey>& ini_keys() {
   return keys;
 }
 
+const IniKey& key_named(const std::string& name) {
+  for (const auto& k : ini_keys())
+    if (k.names[0] == name) return k;
+  fail("internal error: no config.ini key " + name);
+}
+
 std::string ini_path_of(const std::string& folder) { return join_path(folder, kIniName); }
 
 // The values of one key, checked: count and numbers. Throws naming config.ini's line.
@@ -149,10 +155,7 @@ class IniReader {
                 "'" + k.names[1] + "' and '" + k.names[0] + "' are the same key (line " +
                     std::to_string(entries_.at(k.names[0]).line) + "); give it once");
     }
-    const IniKey* world = nullptr;
-    for (const auto& k : ini_keys())
-      if (k.names[0] == "worldInputMode") world = &k;
-    const bool world_input = flag(*world);
+    const bool world_input = flag(key_named("worldInputMode"));
     std::string missing;
     for (const auto& k : ini_keys())
       if (k.required && !(world_input && k.world_input_drops) && !has(k))
@@ -167,12 +170,6 @@ class IniReader {
   std::string path_;
   std::map<std::string, C3vdIniEntry> entries_;
 };
-
-const IniKey& key_named(const std::string& name) {
-  for (const auto& k : ini_keys())
-    if (k.names[0] == name) return k;
-  fail("internal error: no config.ini key " + name);
-}
 
 std::string list_text(const std::vector<double>& values) { return "[" + number_list_text(values) + "]"; }
 

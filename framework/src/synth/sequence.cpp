@@ -265,7 +265,7 @@ void synthesize_sequence(const SequenceSynthSettings& s, const Registry& registr
   make_dirs(join_path(dir, "depth"));
   if (s.write_true_depth) make_dirs(join_path(dir, kSynthTrueDepthFolder));
   if (s.write_edge_images) make_dirs(join_path(dir, kSynthEdgesFolder));
-  const cv::Mat edge_valid = make_valid_mask(mask, EdgeSettings().border_erosion_px);
+  const cv::Mat edge_valid = s.write_edge_images ? make_valid_mask(mask, EdgeSettings().border_erosion_px) : cv::Mat();
   const std::vector<Eigen::Vector3f> normals = s.smooth_shading ? vertex_normals(mesh) : std::vector<Eigen::Vector3f>();
   const double rim_radius_px = scope_rim_radius_px(w, h);
   // Flat shading takes the renderer's cosine with the face normal; smooth shading computes its own from the hit.
